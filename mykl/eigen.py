@@ -267,20 +267,13 @@ class LumpedSystem:
         return mass
 
     def mass_product(self, x: np.ndarray) -> np.ndarray:
-        """``M_scaled x`` for ``x`` (n, k), block by block (cost linear in the stations)."""
-        out = self.mass_diagonal[:, None] * x
-        r, c, v = self._mass[1]
-        if v.size:
-            np.add.at(out, r, v[:, None] * x[c])
-        return out
+        """``M_scaled x`` for ``x`` (..., n, k), block by block (cost linear in the stations)."""
+        return _block_product(self._mass, 1.0, x)
 
-    def station_product(self, x: np.ndarray) -> np.ndarray:
-        """The station stiffness ``Omega^2 C`` times ``x`` (n, k), block by block."""
-        out = self.station_diagonal[:, None] * x
-        r, c, v = self._station[1]
-        if v.size:
-            np.add.at(out, r, (self.omega2 * v)[:, None] * x[c])
-        return out
+    def station_product(self, x: np.ndarray, omega2: float | np.ndarray | None = None) -> np.ndarray:
+        """The station stiffness ``Omega^2 C`` times ``x`` (..., n, k), block by block; ``omega2`` (...,)
+        the speeds' Omega^2 (default this system's)."""
+        return _block_product(self._station, self.omega2 if omega2 is None else omega2, x)
 
     def station_form(self, x: np.ndarray, omega2: float | np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
         """``x^T K_n x`` of the station stiffness ``Omega^2 * centrifugal`` per column of ``x`` (..., n, k),
@@ -338,6 +331,18 @@ class LumpedSystem:
         if count is None:
             raise ArithmeticError(f"count_below: the factorisation of K - w^2 M at w = {omega:g} rad/s is unstable")
         return count
+
+
+def _block_product(blocks: tuple, factor: float | np.ndarray, x: np.ndarray) -> np.ndarray:
+    """``factor * B x`` for station blocks ``B`` given on the unknowns as `LumpedSystem._on_unknowns` returns
+    them (diagonal, off-diagonal entries), ``x`` (..., n, k), ``factor`` a number or (...,) per leading index."""
+    diag, (r, c, v) = blocks
+    w = np.asarray(factor, dtype=float)[..., None, None]
+    out = (w * diag[:, None]) * x
+    if v.size:
+        lead = (slice(None),) * (x.ndim - 2)
+        np.add.at(out, lead + (r,), (w * v[:, None]) * x[..., c, :])
+    return out
 
 
 def assemble(blade: Blade | str, rpm: float | None = None, axis: str = "flatwise", pitch: float = 0.0,

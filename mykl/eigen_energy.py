@@ -24,6 +24,57 @@ if TYPE_CHECKING:
 ROUNDING = float(np.finfo(float).eps)
 
 
+def _gathered(element_dofs: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """Each segment's end unknowns ``x_e`` (..., n_seg, 2d, k) from ``x`` (..., n, k); an unknown the root
+    fixes (-1 in ``element_dofs``) reads as zero (the -1 picks the zero row appended to ``x``)."""
+    pad = np.zeros(x.shape[:-2] + (1, x.shape[-1]))
+    return np.concatenate([x, pad], axis=-2)[..., element_dofs, :]
+
+
+def _deformations(elements: np.ndarray, element_dofs: np.ndarray, length: np.ndarray, x: np.ndarray):
+    """The segments' inner-end unknowns ``x_i``, deformations ``y`` (the end motion less the rigid motion
+    of the inner end: ``Z_o - Z_i - l theta_i``, ``theta_o - theta_i`` per direction, the twist difference),
+    a bound ``y_err`` on the rounding of ``y`` (in units of ``ROUNDING``), ``g = K_oo y`` and ``l theta_i``;
+    shapes (..., n_seg, d, k) (``l theta_i``: its directions only). The deflection rows of a direction are
+    0, 2, its slope rows 1, 3 (`_DIRECTIONS`)."""
+    d = elements.shape[-1] // 2
+    z, th = _DIRECTIONS[d]
+    xe = _gathered(element_dofs, x)
+    xi, xo = xe[..., :d, :], xe[..., d:, :]
+    y = xo - xi
+    y_err = np.abs(xo)
+    y_err += np.abs(xi)
+    l_th = length[:, None, None] * xi[..., th, :]
+    y[..., z, :] -= l_th
+    y_err[..., z, :] += np.abs(l_th)
+    return xi, y, y_err, elements[..., d:, d:] @ y, l_th
+
+
+#: per number of displacement unknowns of a station (2 flatwise/edgewise, 4 coupled, 5 flap-lag-torsion):
+#: the slices of the deflection rows (Z, X) and of the slope rows (theta, theta_F, theta_E); a row after
+#: them (the twist phi) has no rigid-rotation term
+_DIRECTIONS = {2: (slice(0, 1), slice(1, 2)), 4: (slice(0, 3, 2), slice(1, 4, 2)), 5: (slice(0, 3, 2), slice(1, 4, 2))}
+
+
+def _segment_energy(elements: np.ndarray, tension: np.ndarray, parts, total: bool) -> tuple[np.ndarray, np.ndarray]:
+    """Strain energies and their rounding bounds from `_deformations`' ``parts``: per segment
+    (..., n_seg, k), or (``total``) summed over the segments (..., k)."""
+    d = elements.shape[-1] // 2
+    z, th = _DIRECTIONS[d]
+    xi, y, y_err, g, l_th = parts
+    T = tension[..., None, None]
+    th_i = xi[..., th, :]
+    rotation = T * (l_th * th_i)  # the tension's work on the rigid rotation, T l theta^2
+    cross = (2 * T) * (th_i * y[..., z, :])  # and with the deformation, 2 T theta delta
+    abs_y = np.abs(y)
+    terms = y * g
+    terms[..., z, :] += cross + rotation
+    sizes = abs_y * (np.abs(elements[..., d:, d:]) @ abs_y) + 2 * y_err * np.abs(g)
+    sizes[..., z, :] += np.abs(cross) + rotation
+    axes = (-3, -2) if total else -2
+    return terms.sum(axis=axes), ROUNDING * sizes.sum(axis=axes)
+
+
 def strain_energies(elements: np.ndarray, element_dofs: np.ndarray, tension: np.ndarray, length: np.ndarray,
                     x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """`segment_energies` on arrays, with any leading (speed) axes.
@@ -32,31 +83,24 @@ def strain_energies(elements: np.ndarray, element_dofs: np.ndarray, tension: np.
     unknowns ``element_dofs`` (n_seg, 2d) of segments of scaled ``length`` (n_seg,). Returns the
     strain energies and their rounding bounds, (..., n_seg, k) each.
     """
-    d = elements.shape[-1] // 2
-    xe = np.where(element_dofs[:, :, None] < 0, 0.0, x[..., np.maximum(element_dofs, 0), :])  # (..., n_seg, 2d, k)
-    xi, xo = xe[..., :d, :], xe[..., d:, :]
-    T, l = tension[..., None], length[:, None]
-    y = xo - xi
-    y_err = np.abs(xo) + np.abs(xi)
-    strain = np.zeros(xe.shape[:-2] + xe.shape[-1:])
-    size = np.zeros_like(strain)
-    two_T, Tl = 2 * T, T * l
-    for q in range(d // 2):
-        z, th = 2 * q, 2 * q + 1
-        th_i = xi[..., th, :]
-        l_th = l * th_i
-        y[..., z, :] -= l_th
-        y_err[..., z, :] += np.abs(l_th)
-        y_z = y[..., z, :]
-        rotation = Tl * th_i ** 2  # the tension's work on the rigid rotation, T l theta^2
-        strain += two_T * th_i * y_z + rotation
-        size += two_T * np.abs(th_i * y_z) + rotation
-    K_oo = elements[..., d:, d:]
-    Ky = K_oo @ y
-    abs_y = np.abs(y)
-    strain += (y * Ky).sum(axis=-2)
-    size += (abs_y * (np.abs(K_oo) @ abs_y) + 2 * np.abs(Ky) * y_err).sum(axis=-2)
-    return strain, ROUNDING * size
+    return _segment_energy(elements, tension, _deformations(elements, element_dofs, length, x), total=False)
+
+
+def _point_terms(system: LumpedSystem, omega2: float | np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The root springs' and the station stiffness's energy (..., k) and its rounding bound (zeros for a
+    blade with neither: no root spring, no station stiffness)."""
+    if not _has_point_stiffness(system):
+        zero = np.zeros(x.shape[:-2] + x.shape[-1:])
+        return zero, zero
+    springs = np.einsum("i,...im,...im->...m", system.spring, x, x)
+    station, station_size = system.station_form(x, omega2)
+    return springs + station, ROUNDING * (springs + station_size)
+
+
+def _has_point_stiffness(system: LumpedSystem) -> bool:
+    """Whether the blade has a root spring or a station stiffness (edgewise ``-Omega^2 m``, rotary inertia)."""
+    diag, (_, _, v) = system._station
+    return bool(system.spring.any() or diag.any() or v.size)
 
 
 def total_energy(elements: np.ndarray, system: LumpedSystem, omega2: float | np.ndarray, tension: np.ndarray,
@@ -65,10 +109,42 @@ def total_energy(elements: np.ndarray, system: LumpedSystem, omega2: float | np.
     (..., n_seg, 2d, 2d), ``omega2`` (...,) the speeds' Omega^2 (the station stiffness is
     ``Omega^2`` times `LumpedSystem.centrifugal`), ``tension`` (..., n_seg) and ``x`` (..., n, k);
     the rest (dofs, lengths, springs, masses) from ``system``. Returns (..., k) twice."""
-    strain, size = strain_energies(elements, system.element_dofs, tension, system.length_scaled, x)
-    springs = np.einsum("i,...im,...im->...m", system.spring, x, x)
-    station, station_size = system.station_form(x, omega2)
-    return strain.sum(axis=-2) + springs + station, size.sum(axis=-2) + ROUNDING * (springs + station_size)
+    parts = _deformations(elements, system.element_dofs, system.length_scaled, x)
+    strain, size = _segment_energy(elements, tension, parts, total=True)
+    point, point_size = _point_terms(system, omega2, x)
+    return strain + point, size + point_size
+
+
+def _segment_forces(elements: np.ndarray, tension: np.ndarray, length: np.ndarray, parts) -> np.ndarray:
+    """Each segment's end forces ``E x_e`` (..., n_seg, 2d, k) from `_deformations`' ``parts``: with
+    ``g' = g + T theta_i`` on the deflection rows, the inner end carries ``-g'`` on the deflections,
+    ``-l g'_Z - g_theta + T (y_Z + l theta_i)`` on the slopes (and ``-g`` on a twist), the outer end ``g'``."""
+    d = elements.shape[-1] // 2
+    z, th = _DIRECTIONS[d]
+    xi, y, _, g, l_th = parts
+    T = tension[..., None, None]
+    f = np.concatenate([-g, g], axis=-2)
+    g_z = g[..., z, :] + T * xi[..., th, :]
+    f[..., d:, :][..., z, :] = g_z
+    f[..., z, :] = -g_z
+    f[..., th, :] += T * (y[..., z, :] + l_th) - length[:, None, None] * g_z
+    return f
+
+
+def _assembled(system: LumpedSystem, f: np.ndarray, x: np.ndarray, omega2: float | np.ndarray) -> np.ndarray:
+    """``K x`` (..., n, k) from the segments' end forces ``f`` (..., n_seg, 2d, k), the root springs and the
+    station stiffness. Every unknown is the inner end of at most one segment and the outer end of at most
+    one, so each half of the ends is one fancy-indexed sum (the fixed unknowns collect in the dropped row)."""
+    dofs = system.element_dofs
+    d = dofs.shape[1] // 2
+    k = x.shape[-1]
+    out = np.zeros(x.shape[:-2] + (system.n + 1, k))
+    out[..., dofs[:, :d].ravel(), :] = f[..., :d, :].reshape(f.shape[:-3] + (-1, k))
+    out[..., dofs[:, d:].ravel(), :] += f[..., d:, :].reshape(f.shape[:-3] + (-1, k))
+    Kx = out[..., :-1, :]
+    if _has_point_stiffness(system):
+        Kx = Kx + system.spring[:, None] * x + system.station_product(x, omega2)
+    return Kx
 
 
 def stiffness_product(system: LumpedSystem, x: np.ndarray) -> np.ndarray:
@@ -80,28 +156,20 @@ def stiffness_product(system: LumpedSystem, x: np.ndarray) -> np.ndarray:
     smooth motion's forces lose no digits to the cancellation of the large segment stiffnesses.
     Root springs and the station stiffness (edgewise ``-Omega^2 m``, rotary inertia) are added on the unknowns.
     """
-    E, dofs = system.elements, system.element_dofs
-    d = E.shape[-1] // 2
-    xe = np.where(dofs[:, :, None] < 0, 0.0, x[np.maximum(dofs, 0)])  # (n_seg, 2d, k)
-    xi, xo = xe[:, :d], xe[:, d:]
-    T, l = system.tension_scaled[:, None], system.length_scaled[:, None]
-    y = xo - xi
-    for q in range(d // 2):
-        y[:, 2 * q] -= l * xi[:, 2 * q + 1]
-    g = np.einsum("eij,ejm->eim", E[:, d:, d:], y)
-    f = np.zeros_like(xe)
-    for q in range(d // 2):
-        z, th = 2 * q, 2 * q + 1
-        g[:, z] += T * xi[:, th]
-        f[:, z] = -g[:, z]
-        f[:, th] = -l * g[:, z] - g[:, th] + T * (y[:, z] + l * xi[:, th])
-        f[:, d + z] = g[:, z]
-        f[:, d + th] = g[:, th]
-    rest = slice(2 * (d // 2), d)  # a twist (flap-lag-torsion): torque from the twist difference alone
-    f[:, rest], f[:, d + rest.start:] = -g[:, rest], g[:, rest]
-    out = np.zeros((system.n + 1, x.shape[1]))
-    np.add.at(out, np.where(dofs < 0, system.n, dofs), f)
-    return out[:-1] + system.spring[:, None] * x + system.station_product(x)
+    parts = _deformations(system.elements, system.element_dofs, system.length_scaled, x)
+    return _assembled(system, _segment_forces(system.elements, system.tension_scaled, system.length_scaled, parts),
+                      x, system.omega2)
+
+
+def energies_and_forces(system: LumpedSystem, elements: np.ndarray, omega2: float | np.ndarray, tension: np.ndarray,
+                        x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """`total_energy` and ``K x`` (`stiffness_product`) in one pass over the segments, any leading
+    (speed) axes: returns the energies (..., k), their rounding bounds (..., k) and ``K x`` (..., n, k)."""
+    parts = _deformations(elements, system.element_dofs, system.length_scaled, x)
+    strain, size = _segment_energy(elements, tension, parts, total=True)
+    point, point_size = _point_terms(system, omega2, x)
+    Kx = _assembled(system, _segment_forces(elements, tension, system.length_scaled, parts), x, omega2)
+    return strain + point, size + point_size, Kx
 
 
 def refine(system: LumpedSystem, x: np.ndarray, solve, tol: float, max_steps: int = 8):

@@ -5,7 +5,10 @@ symmetric problem is solved by LAPACK; above, a banded shift-invert Lanczos iter
 full accuracy (`mykl.eigen_energy.refine`) and checked by the Sylvester count
 (`mykl.eigen.LumpedSystem.count_below`). Every root is then polished and checked by `certify`:
 Rayleigh quotients summed segment by segment, exact rigid modes, a rounding bound against
-`ACCURACY`; a root that misses it raises `Unresolved`, and the transfer-matrix search answers.
+`ACCURACY`, and the accurate residual of every elastic mode against `RESIDUAL_LIMIT` (dense vectors
+that miss it are refined and certified again); a root that misses the accuracy raises `Unresolved`,
+and the transfer-matrix search answers. `certify` is the one home of these rules, for one speed and
+for the stacked speeds of a fan (`mykl.eigen_speeds`).
 """
 
 from __future__ import annotations
@@ -18,7 +21,7 @@ import numpy as np
 from .blade import Blade
 from .checks import RPM_TO_RAD_S
 from .eigen import _DOF_NAMES, LumpedSystem
-from .eigen_energy import refine, stiffness_product, total_energy
+from .eigen_energy import energies_and_forces, refine, total_energy
 from .errors import InputError
 from .options import DEFAULT_OPTIONS, SolverOptions
 
@@ -63,28 +66,53 @@ def massless(system: LumpedSystem) -> np.ndarray:
     return np.flatnonzero(~moving)
 
 
+def _condensed(K_bb: np.ndarray, K_ba: np.ndarray) -> np.ndarray:
+    """``K_bb^-1 K_ba``: the massless unknowns' static response to the moving ones.
+
+    ``K_bb``, the massless unknowns' stiffness, is banded (a chain of segments) and, for a blade
+    that is not statically unstable, positive definite: a banded Cholesky solve (LAPACK ``pbsv``,
+    cost linear in the stations) answers; otherwise the general solve does (its pivots then also
+    serve the unstable blade's diagnosis downstream).
+    """
+    import scipy.linalg.lapack as lapack
+
+    nb = K_bb.shape[0]
+    if nb == 0:
+        return np.zeros(K_ba.shape)
+    rows, cols = np.nonzero(K_bb)
+    u = int(np.max(cols - rows, initial=0))  # the upper bandwidth
+    band = np.zeros((u + 1, nb))
+    for k in range(u + 1):
+        band[u - k, k:] = np.diagonal(K_bb, k)
+    _, R, info = lapack.dpbsv(band, K_ba)
+    return R if info == 0 else np.linalg.solve(K_bb, K_ba)
+
+
 def _dense(system: LumpedSystem, select: dict) -> Eigenpairs:
-    import scipy.linalg
+    import scipy.linalg.lapack as lapack
 
     K = system.K_scaled
     a = system.massive
     b = massless(system)
-    K_b = K[b]
-    K_bb, K_ba = K_b[:, b], K_b[:, a]
-    R = np.linalg.solve(K_bb, K_ba)
-    K_c = K[np.ix_(a, a)] - K_ba.T @ R
+    K_b = K.take(b, axis=0)
+    K_ba = K_b.take(a, axis=1)
+    R = _condensed(K_b.take(b, axis=1), K_ba)
+    K_c = K.take(a, axis=0).take(a, axis=1) - K_ba.T @ R
     if system.diagonal_mass:
         s = 1.0 / np.sqrt(system.mass_diagonal[a])
         A = K_c * np.outer(s, s)
         S = None
     else:
         A, S = _reduce_mass(K_c, system.M_scaled[np.ix_(a, a)])
-    if "subset_by_index" in select and a.size <= 32:  # small: the full LAPACK syevd is cheapest
-        w2, u = np.linalg.eigh(A)
-        k = select["subset_by_index"][1] + 1
-        w2, u = w2[:k], u[:, :k]
+    if "subset_by_index" in select:  # LAPACK syevr on the lower triangle, as scipy.linalg.eigh
+        lo, hi = select["subset_by_index"]
+        w2, u, found, _, info = lapack.dsyevr(A, compute_v=1, range="I", lower=1, il=lo + 1, iu=hi + 1)
     else:
-        w2, u = scipy.linalg.eigh(A, driver="evr", check_finite=False, **select)
+        lo, hi = select["subset_by_value"]
+        w2, u, found, _, info = lapack.dsyevr(A, compute_v=1, range="V", lower=1, vl=lo, vu=hi)
+    if info != 0:
+        raise np.linalg.LinAlgError(f"LAPACK syevr failed (info = {info}) on the condensed lumped blade")
+    w2, u = w2[:found], u[:, :found]
     x = np.zeros((system.n, w2.size))
     x[a] = u * s[:, None] if S is None else S @ u
     x[b] = -R @ x[a]
@@ -149,20 +177,12 @@ def _banded(system: LumpedSystem, k: int, sigma: float) -> tuple[Eigenpairs, np.
     return Eigenpairs(w2=w2[:k], x=x[:, :k]), change[:k]
 
 
-def _refined_if_needed(system: LumpedSystem, pairs: Eigenpairs, delta: float) -> tuple[Eigenpairs, np.ndarray | None]:
-    """The dense pairs as they are (and no error bound of their own) when every elastic mode's accurate
-    residual is below `RESIDUAL_LIMIT`; else refined by residual corrections on a dense factorisation of
-    ``K - sigma M``, with the refinement's last change as the bound on the error left in w^2."""
+def _refined(system: LumpedSystem, pairs: Eigenpairs) -> tuple[Eigenpairs, np.ndarray]:
+    """Dense pairs whose vectors `certify` found rough, refined by residual corrections on a dense
+    factorisation of ``K - sigma M`` (`mykl.eigen_energy.refine`); returns them and the refinement's last
+    change, the bound on the error left in w^2."""
     import scipy.linalg
 
-    if pairs.w2.size == 0:
-        return pairs, None
-    Kx = stiffness_product(system, pairs.x)
-    r = Kx - system.mass_product(pairs.x) * pairs.w2
-    size = np.linalg.norm(Kx, axis=0)
-    elastic = pairs.w2 > delta
-    if not np.any(elastic & (np.linalg.norm(r, axis=0) > RESIDUAL_LIMIT * size)):
-        return pairs, None
     sigma = -0.01 * _reference_w2(system.analysed, system.rpm)  # the banded path's shift, below every root
     lu = scipy.linalg.lu_factor(system.K_scaled - sigma * system.M_scaled, check_finite=False)
     w2, x, change = refine(system, np.array(pairs.x), lambda R: scipy.linalg.lu_solve(lu, R), 0.1 * ACCURACY)
@@ -174,9 +194,10 @@ def eigenpairs(system: LumpedSystem, modes: int | None = None, w2_range: tuple[f
     """The ``modes`` lowest eigenpairs (or those with ``lo < w2 <= hi``) of the lumped system.
 
     Dense condensed problem below `DENSE_LIMIT` moving-mass unknowns, banded Lanczos above.
-    Eigenvalues are polished by the Rayleigh quotient summed segment by segment (`_energy`),
-    which keeps the low roots accurate relative to themselves. Rigid modes (`rigid_modes`) are
-    exactly zero; a root below the rounding level of the energies raises `Unresolved`.
+    Eigenvalues are polished by the Rayleigh quotient summed segment by segment (`certify`),
+    which keeps the low roots accurate relative to themselves. Dense vectors whose accurate residual
+    exceeds `RESIDUAL_LIMIT` are refined (`_refined`) and certified again. Rigid modes (`rigid_modes`)
+    are exactly zero; a root below the rounding level of the energies raises `Unresolved`.
     """
     n_free = system.massive.size
     delta = options.rigid_threshold(system.analysed, system.rpm * RPM_TO_RAD_S)  # relative to the rotation
@@ -188,57 +209,90 @@ def eigenpairs(system: LumpedSystem, modes: int | None = None, w2_range: tuple[f
         pairs, vector_error = _banded(system, modes, -0.01 * _reference_w2(system.analysed, system.rpm))
     else:
         pairs = _dense(system, {"subset_by_index": (0, modes - 1)})
-    if vector_error is None:
-        pairs, vector_error = _refined_if_needed(system, pairs, delta)
-    rigid = rigid_modes(system) if (w2_range is None or w2_range[0] <= 0) else np.zeros((system.n, 0))
-    w2, x, unstable, unresolved, estimate = certify(system, pairs.w2[None], pairs.x[None], system.elements[None],
-                                                    np.array([system.omega2]), system.tension_scaled[None], [rigid],
-                                                    np.array([delta]), options.repeat_tol,
-                                                    None if vector_error is None else vector_error[None])
-    if unstable[0]:
+    rigid = [rigid_modes(system) if (w2_range is None or w2_range[0] <= 0) else np.zeros((system.n, 0))]
+    speed = (system.elements[None], np.array([system.omega2]), system.tension_scaled[None])
+    c = certify(system, pairs.w2[None], pairs.x[None], *speed, rigid, np.array([delta]), options.repeat_tol,
+                None if vector_error is None else vector_error[None])
+    if c.rough[0]:
+        pairs, vector_error = _refined(system, pairs)
+        c = certify(system, pairs.w2[None], pairs.x[None], *speed, rigid, np.array([delta]), options.repeat_tol,
+                    vector_error[None])
+    if c.unstable[0]:
         raise InputError("blade: the blade is statically unstable at this speed (negative w^2 modes); "
                          "check the stiffnesses and the hinge offset", field="blade", value=system.blade.name)
-    if unresolved[0]:
-        raise Unresolved(estimate[0])
-    w2, x = w2[0], x[0]
+    if c.unresolved[0]:
+        raise Unresolved(c.estimate[0])
+    w2, x = c.w2[0], c.x[0]
     w2.setflags(write=False)
     x.setflags(write=False)
     return Eigenpairs(w2=w2, x=x)
 
 
+@dataclass(frozen=True, eq=False)
+class Certified:
+    """What `certify` makes of the eigenpairs of S speeds (leading axis S).
+
+    Attributes
+    ----------
+    w2 : (S, k) the Rayleigh quotients, ascending, rad^2/s^2 (scaled problem), rigid modes exactly 0
+    x : (S, n, k) their vectors
+    unstable : (S,) bool, a negative elastic root (the blade is statically unstable at that speed)
+    unresolved : (S,) bool, a root whose rounding bound exceeds `ACCURACY` of it
+    rough : (S,) bool, an elastic mode whose accurate residual exceeds `RESIDUAL_LIMIT` (its vectors need
+        refining before the roots can be trusted; checked only when no ``vector_error`` is given)
+    estimate : (S, k) the w^2 estimates an unresolved speed hands on
+    """
+
+    w2: np.ndarray
+    x: np.ndarray
+    unstable: np.ndarray
+    unresolved: np.ndarray
+    rough: np.ndarray
+    estimate: np.ndarray
+
+
 def certify(system: LumpedSystem, raw: np.ndarray, x: np.ndarray, elements: np.ndarray, omega2: np.ndarray,
             tension: np.ndarray, rigid: list[np.ndarray], delta: np.ndarray, repeat_tol: float,
-            vector_error: np.ndarray | None = None):
+            vector_error: np.ndarray | None = None) -> Certified:
     """Polish and check eigenpairs at one or many speeds (leading axis S): the rules of `eigenpairs`.
 
     ``raw`` (S, k) the eigensolver's w^2 and ``x`` (S, n, k) its vectors; ``elements``, ``omega2`` (S,),
     ``tension`` each speed's (see `total_energy`); ``rigid[s]`` (n, r) the exact rigid modes
     (`rigid_modes`) that replace the lowest r roots; ``delta`` (S,) the rigid threshold, rad^2/s^2;
-    ``vector_error`` (S, k) a bound on the w^2 error from the vectors' (default: `_vector_error`).
-    Returns ``(w2, x, unstable, unresolved, estimate)``: the Rayleigh quotients (S, k) ascending
-    and their vectors, whether a speed has a negative elastic root (statically unstable) or a root
-    whose rounding bound exceeds `ACCURACY` of it, and the estimates an unresolved speed hands on.
+    ``vector_error`` (S, k) a bound on the w^2 error from the vectors' (default: `_vector_error`, and the
+    accurate residual ``|K x - w^2 M x| / |K x|`` of every elastic mode is checked against `RESIDUAL_LIMIT`).
     """
     x = np.array(x)
-    mass = system.mass_form(x)
-    energy, rounding = total_energy(elements, system, omega2, tension, x)
+    Mx = system.mass_product(x)
+    mass = np.einsum("snk,snk->sk", x, Mx)
+    if vector_error is None:
+        energy, rounding, Kx = energies_and_forces(system, elements, omega2, tension, x)
+    else:
+        energy, rounding = total_energy(elements, system, omega2, tension, x)
     w2 = energy / mass
     err = rounding / mass + (_vector_error(raw, w2, repeat_tol) if vector_error is None else vector_error)
-    elastic = np.ones(w2.shape, dtype=bool)
-    for s, modes in enumerate(rigid):
-        r = min(modes.shape[1], w2.shape[1])
-        w2[s, :r] = 0.0
-        x[s, :, :r] = modes[:, :r]
-        elastic[s, :r] = False
-    unstable = np.any(elastic & (w2 < -np.maximum(err, delta[:, None])), axis=1)
-    unresolved = np.any(elastic & (err > ACCURACY * np.abs(w2)), axis=1)
+    if vector_error is None:  # the residual relative to the forces, squared; before rigid modes replace columns
+        r = Kx - Mx * w2[:, None, :]
+        residual2 = np.einsum("snk,snk->sk", r, r) / np.maximum(np.einsum("snk,snk->sk", Kx, Kx), 1e-300)
+    ranks = [min(modes.shape[1], w2.shape[1]) for modes in rigid]
+    elastic = np.arange(w2.shape[1]) >= np.array(ranks)[:, None]  # the lowest r of each speed are its rigid modes
+    for s, (modes, r) in enumerate(zip(rigid, ranks)):
+        if r:
+            w2[s, :r] = 0.0
+            x[s, :, :r] = modes[:, :r]
+    unstable = (elastic & (w2 < -np.maximum(err, delta[:, None]))).any(axis=1)
+    unresolved = (elastic & (err > ACCURACY * np.abs(w2))).any(axis=1)
+    if vector_error is None:
+        rough = (elastic & (w2 > delta[:, None]) & (residual2 > RESIDUAL_LIMIT**2)).any(axis=1)
+    else:
+        rough = np.zeros(w2.shape[0], dtype=bool)
     estimate = np.where(elastic, np.maximum(w2, 0.0), 0.0)
-    w2 = np.where(np.abs(w2) <= delta[:, None], 0.0, w2)  # the rigid-mode rule of `SolverOptions.rigid_threshold`
-    if not np.all(w2[:, 1:] >= w2[:, :-1]):  # already ascending (the usual case): the stable order is itself
+    w2[np.abs(w2) <= delta[:, None]] = 0.0  # the rigid-mode rule of `SolverOptions.rigid_threshold`
+    if (w2[:, 1:] < w2[:, :-1]).any():  # already ascending (the usual case): the stable order is itself
         order = np.argsort(w2, axis=1, kind="stable")
         w2 = np.take_along_axis(w2, order, axis=1)
         x = np.take_along_axis(x, order[:, None, :], axis=2)
-    return w2, x, unstable, unresolved, estimate
+    return Certified(w2=w2, x=x, unstable=unstable, unresolved=unresolved, rough=rough, estimate=estimate)
 
 
 def _vector_error(raw: np.ndarray, w2: np.ndarray, repeat_tol: float) -> np.ndarray:
@@ -251,12 +305,14 @@ def _vector_error(raw: np.ndarray, w2: np.ndarray, repeat_tol: float) -> np.ndar
     not (the near-rigid flap and lag of a hinged blade turning very slowly: their vectors mix, and
     the mixing is what the gap between them measures).
     """
-    scale = np.maximum(np.max(np.abs(w2), axis=-1, initial=0.0), 1e-300)[..., None]
+    size = np.abs(w2)
     other = np.abs(w2[..., None, :] - w2[..., :, None])  # (..., k, k)
-    pair = np.maximum(np.abs(w2[..., None, :]), np.abs(w2[..., :, None]))
-    other = np.where(other > repeat_tol * pair, other, np.inf)
+    other[other <= repeat_tol * np.maximum(size[..., None, :], size[..., :, None])] = np.inf
     gap = other.min(axis=-1, initial=np.inf)
-    gap = np.where(np.isfinite(gap), gap, np.maximum(np.abs(w2), 1e-300 * scale))
+    alone = ~np.isfinite(gap)  # no other distinct root: the root itself (or the rounding floor) is the gap
+    if alone.any():
+        scale = np.maximum(np.max(size, axis=-1, initial=0.0), 1e-300)[..., None]
+        gap = np.where(alone, np.maximum(size, 1e-300 * scale), gap)
     return (raw - w2) ** 2 / gap
 
 

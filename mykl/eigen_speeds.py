@@ -8,8 +8,9 @@ speed in one vectorised evaluation, K assembled as a (speeds, n, n) stack, the m
 condensed and the stack solved by LAPACK's ``syevd`` in one call (NumPy's stacked ``eigh``).
 Every speed's roots are polished and checked by the same rules as one `mykl.solve`
 (`mykl.eigen_solve.certify`: Rayleigh quotients summed segment by segment, exact rigid modes, the
-rounding bound against `mykl.eigen_solve.ACCURACY`); a speed that fails the check is solved by
-`mykl.solve` alone (which hands it to the transfer-matrix search), and is reported as such.
+rounding bound against `mykl.eigen_solve.ACCURACY`, the accurate residual against
+`mykl.eigen_solve.RESIDUAL_LIMIT`); a speed that fails the check is solved by `mykl.solve` alone
+(which refines its vectors or hands it to the transfer-matrix search), and is reported as such.
 
 All speeds share one state scaling (the highest speed's), so the assembled problems differ only
 in their segment stiffnesses and the station stiffness ``Omega^2 C`` (the edgewise ``-Omega^2 m`` of
@@ -158,13 +159,13 @@ def solve_speeds(blade: Blade, rpm: np.ndarray, axis: str, modes: int, pitch: fl
     raw, x = _condensed_eigenpairs(ss, modes)
     moving, rest = rigid_modes(t), rigid_modes(dataclasses.replace(t, rpm=0.0))
     rigid = [rest if o**2 == 0.0 else moving for o in Om]
-    w2, x, unstable, unresolved, _ = certify(t, raw, x, ss.elements, ss.omega2, ss.tension_scaled, rigid, delta,
-                                             options.repeat_tol)
-    st = states(t, x, w2, elements=ss.elements, omega2=ss.omega2)  # (S, k, stations, D)
+    c = certify(t, raw, x, ss.elements, ss.omega2, ss.tension_scaled, rigid, delta, options.repeat_tol)
+    w2 = c.w2
+    st = states(t, c.x, w2, elements=ss.elements, omega2=ss.omega2)  # (S, k, stations, D)
     results, alone = [], []
     for i, r in enumerate(ss.rpm):
         r = float(r)
-        if unstable[i] or unresolved[i]:  # the per-speed solve raises or hands over, as it would alone
+        if c.unstable[i] or c.unresolved[i] or c.rough[i]:  # the per-speed solve raises, refines or hands over
             results.append(solve(blade, r, axis, modes=modes, pitch=pitch, options=options, method="eigen"))
             alone.append(r)
             continue

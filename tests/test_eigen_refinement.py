@@ -54,3 +54,27 @@ def test_the_residual_limit_is_far_above_a_smooth_blades_residual():
         Kx = stiffness_product(system, pairs.x)
         r = Kx - system.mass_product(pairs.x) * pairs.w2
         assert np.all(np.linalg.norm(r, axis=0) < 1e-3 * RESIDUAL_LIMIT * np.linalg.norm(Kx, axis=0))
+
+
+def test_the_batched_fan_checks_the_residual_itself_and_hands_the_rough_speeds_on():
+    """`certify` holds the residual rule for one speed and for the stacked speeds of a fan alike: on this blade
+    the batch's own vectors are rough at every speed, so every speed is solved alone (a fallback, refined there),
+    and the fan's curves are the transfer search's roots."""
+    from mykl.eigen_solve import certify, rigid_modes
+    from mykl.eigen_speeds import _condensed_eigenpairs, assemble_speeds
+    from mykl.options import DEFAULT_OPTIONS
+
+    rpm = np.array([10.0, 20.0, 30.0])
+    ss = assemble_speeds(_blade(), rpm, "flatwise", 0.0, DEFAULT_OPTIONS.x_max)
+    raw, x = _condensed_eigenpairs(ss, 4)
+    t = ss.template
+    rigid = [rigid_modes(t)] * rpm.size
+    delta = np.zeros(rpm.size)
+    c = certify(t, raw, x, ss.elements, ss.omega2, ss.tension_scaled, rigid, delta, DEFAULT_OPTIONS.repeat_tol)
+    assert c.rough.all()
+    fan = mykl.fan(_blade(), rpm, axis="flatwise", modes=4, progress=False)
+    assert fan.fallbacks["flatwise"] == tuple(rpm.tolist())
+    for i, r in enumerate(rpm):  # fan.omega: (tracked modes, speeds)
+        transfer = mykl.solve(_blade(), r, axis="flatwise", modes=4, method="transfer")
+        np.testing.assert_allclose(np.sort(fan.omega[:, i]), transfer.omega, rtol=1e-10,
+                                   atol=1e-12 * transfer.omega.max())
