@@ -177,15 +177,23 @@ def _banded(system: LumpedSystem, k: int, sigma: float) -> tuple[Eigenpairs, np.
     return Eigenpairs(w2=w2[:k], x=x[:, :k]), change[:k]
 
 
-def _refined(system: LumpedSystem, pairs: Eigenpairs) -> tuple[Eigenpairs, np.ndarray]:
+def _refined(system: LumpedSystem, pairs: Eigenpairs, estimate: np.ndarray) -> tuple[Eigenpairs, np.ndarray]:
     """Dense pairs whose vectors `certify` found rough, refined by residual corrections on a dense
     factorisation of ``K - sigma M`` (`mykl.eigen_energy.refine`); returns them and the refinement's last
-    change, the bound on the error left in w^2."""
+    change, the bound on the error left in w^2. A shifted matrix singular to rounding (stiffnesses and masses
+    spanning the whole floating-point range) cannot refine: `Unresolved` (with ``estimate``) hands the roots on."""
+    import warnings
+
     import scipy.linalg
 
     sigma = -0.01 * _reference_w2(system.analysed, system.rpm)  # the banded path's shift, below every root
-    lu = scipy.linalg.lu_factor(system.K_scaled - sigma * system.M_scaled, check_finite=False)
-    w2, x, change = refine(system, np.array(pairs.x), lambda R: scipy.linalg.lu_solve(lu, R), 0.1 * ACCURACY)
+    try:
+        with warnings.catch_warnings(), np.errstate(all="ignore"):
+            warnings.simplefilter("error", scipy.linalg.LinAlgWarning)
+            lu = scipy.linalg.lu_factor(system.K_scaled - sigma * system.M_scaled, check_finite=False)
+            w2, x, change = refine(system, np.array(pairs.x), lambda R: scipy.linalg.lu_solve(lu, R), 0.1 * ACCURACY)
+    except (ValueError, ArithmeticError, np.linalg.LinAlgError, scipy.linalg.LinAlgWarning):
+        raise Unresolved(estimate) from None
     return Eigenpairs(w2=w2, x=x), change
 
 
@@ -214,7 +222,7 @@ def eigenpairs(system: LumpedSystem, modes: int | None = None, w2_range: tuple[f
     c = certify(system, pairs.w2[None], pairs.x[None], *speed, rigid, np.array([delta]), options.repeat_tol,
                 None if vector_error is None else vector_error[None])
     if c.rough[0]:
-        pairs, vector_error = _refined(system, pairs)
+        pairs, vector_error = _refined(system, pairs, c.estimate[0])
         c = certify(system, pairs.w2[None], pairs.x[None], *speed, rigid, np.array([delta]), options.repeat_tol,
                     vector_error[None])
     if c.unstable[0]:

@@ -140,3 +140,14 @@ def test_large_models_are_checked_too():
     _check_complete(K, M, w2, 5)  # the right set passes
     with pytest.raises(mykl.InputError, match="finds 5 below mode 4"):  # a set that skipped mode 4 does not
         _check_complete(K, M, np.delete(w2, 3), 4)
+
+
+def test_too_many_elements_per_segment_are_named_as_the_cause():
+    """Subdividing every H-3 segment 1000 times (19000 elements) leaves the assembly too few digits to count its
+    modes: the refusal names elements_per_segment, whose fix (fewer) is the user's, not the blade's stations; at
+    200 per segment the FE still agrees with the lumped model it converges to (mykl.solve, 4th order in h)."""
+    with pytest.raises(mykl.InputError) as info:
+        fem.solve("h3", elements_per_segment=1000, modes=3)
+    assert info.value.field == "elements_per_segment" and "fewer elements per segment" in str(info.value)
+    fine = fem.solve("h3", elements_per_segment=200, modes=3).omega
+    np.testing.assert_allclose(fine, mykl.solve("h3", modes=3).omega, rtol=1e-8)

@@ -101,6 +101,22 @@ def _check_conditioning(model: FEModel) -> None:
                                         f"error near {c:.1g}"), stacklevel=3)
 
 
+def _eig(model: FEModel, modes: int, n_el: int) -> tuple[np.ndarray, np.ndarray]:
+    """`FEModel.eig`; a model the count or the polish finds too ill-conditioned names ``elements_per_segment``
+    when the blade is subdivided: the assembly's rounding grows like the fourth power of the element count,
+    so fewer elements per segment is the fix (the blade's own stations are at fault only with one)."""
+    try:
+        return model.eig(modes)
+    except InputError as exc:
+        if exc.field != "radius" or n_el == 1:
+            raise
+        total = n_el * (model.blade.n_stations - 1)
+        raise InputError(f"elements_per_segment: with {n_el} elements per segment ({total} in all) the finite-element "
+                         "model is too ill-conditioned to resolve its modes (its rounding grows like the fourth "
+                         "power of the element count); use fewer elements per segment, or mykl.solve",
+                         field="elements_per_segment", value=n_el) from exc
+
+
 def _refuse_torsion(blade: Blade, axis: str) -> None:
     """The FE has bending unknowns only: its "coupled" is flap-lag, while `mykl.solve`'s "coupled" analysis of a
     blade with torsion properties is flap-lag-torsion, so the same request would give different modes."""
@@ -152,7 +168,7 @@ def solve(blade: Blade | str, rpm: float | None = None, axis: str = "flatwise", 
     _refuse_torsion(resolve(blade), axis)
     model = build(blade, rpm, axis, modes, elements_per_segment, mass, pitch, point_masses, options)
     blade = model.blade
-    w2, q = model.eig(int(modes))
+    w2, q = _eig(model, int(modes), int(elements_per_segment))
     _check_resolved(model, w2)
     zero = model.options.rigid_threshold(blade, model.Om, float(np.sum(model.extra)))
     if w2[0] < -zero:
