@@ -139,8 +139,9 @@ def _assembled(system: LumpedSystem, f: np.ndarray, x: np.ndarray, omega2: float
     d = dofs.shape[1] // 2
     k = x.shape[-1]
     out = np.zeros(x.shape[:-2] + (system.n + 1, k))
-    out[..., dofs[:, :d].ravel(), :] = f[..., :d, :].reshape(f.shape[:-3] + (-1, k))
-    out[..., dofs[:, d:].ravel(), :] += f[..., d:, :].reshape(f.shape[:-3] + (-1, k))
+    ends = f.shape[:-3] + (dofs.shape[0] * d, k)
+    out[..., dofs[:, :d].ravel(), :] = f[..., :d, :].reshape(ends)
+    out[..., dofs[:, d:].ravel(), :] += f[..., d:, :].reshape(ends)
     Kx = out[..., :-1, :]
     if _has_point_stiffness(system):
         Kx = Kx + system.spring[:, None] * x + system.station_product(x, omega2)
