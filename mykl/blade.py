@@ -43,13 +43,14 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from .blade_checks import ROOTS, check_hinge, check_root, check_sizes, check_text, checked_stations
 from .checks import (
-    LIMITS,
     RPM_TO_RAD_S,
     as_array,
     check_angle,
@@ -58,7 +59,6 @@ from .checks import (
     check_positive,
     check_range,
     check_rpm,
-    did_you_mean,
 )
 from .errors import BladeError, InputError, shown
 from .files import BUNDLED, blade_data, blade_fields, bundled, dumps, h3, h3r, load, loads, parse, resolve
@@ -71,143 +71,10 @@ from .units import GRAVITY, IPS_TO_SI, check_units
 __all__ = ["BUNDLED", "MATERIALS_PSI", "ROOTS", "Blade", "BladeError", "bundled", "dumps", "h3", "h3r", "load",
            "loads", "parse", "resolve"]
 
-ROOTS = ("hinged", "hingeless")
-
 #: moduli of the thesis GUI's materials (Appendix D), psi
 MATERIALS_PSI = {"aluminium": 1.0e7, "composite": 2.0e7, "titanium": 2.5e7, "steel": 3.0e7}
 
 
-def _check_root(root: str) -> str:
-    if not isinstance(root, str) or root not in ROOTS:
-        raise InputError(f"root: unknown root type {shown(root)}; use 'hinged' (articulated) or 'hingeless' "
-                         f"(cantilever){did_you_mean(root, ROOTS)}", field="root", value=root)
-    return root
-
-
-def _check_text(key: str, value: Any) -> str:
-    """A name or source: text (no lone surrogates, which no file can hold), at most LIMITS["name"] characters."""
-    if not isinstance(value, str):
-        raise InputError(f"{key}: {shown(value)[:60]} is not text; give a string", field=key, value=value)
-    if len(value) > LIMITS["name"].high:
-        raise InputError(f"{key}: {len(value)} characters; at most {LIMITS['name'].high:g} (mykl.checks.LIMITS)",
-                         field=key, value=value)
-    try:
-        value.encode("utf-8")
-    except UnicodeEncodeError:
-        raise InputError(f"{key}: {shown(value)[:60]} holds a lone surrogate character, which cannot be saved as "
-                         "UTF-8; remove it", field=key, value=value) from None
-    return value
-
-
-def _first(bad: np.ndarray) -> int:
-    return int(np.flatnonzero(bad)[0])
-
-
-def _check_finite(arrays: dict[str, np.ndarray]) -> None:
-    for key, arr in arrays.items():
-        bad = ~np.isfinite(arr)
-        if bad.any():
-            raise InputError(f"{key}: value {arr[bad][0]} at position {_first(bad)} is not a finite number",
-                             field=key, value=arr[bad][0])
-
-
-def _check_sizes(arrays: dict[str, np.ndarray]) -> None:
-    n = arrays["radius"].size
-    if n < 2:
-        raise InputError(f"radius: a blade needs at least 2 stations (a root and a tip), got {n}", field="radius",
-                         value=n)
-    if n > LIMITS["stations"].high:
-        raise InputError(f"radius: {n} stations; a blade has at most {LIMITS['stations'].high:g} stations "
-                         "(mykl.checks.LIMITS['stations'])", field="radius", value=n)
-    for key, arr in arrays.items():
-        if arr.size != n:
-            raise InputError(
-                f"{key}: has {arr.size} values but radius has {n} stations; give one value per station"
-                + (" (the thesis layout: the value at a station is the stiffness of the segment inboard of it)"
-                   if key.startswith("ei") else ""), field=key, value=arr.size)
-
-
-def _sorted_root_first(arrays: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
-    """The arrays reordered root first (if given tip first); radii strictly increasing and in range."""
-    steps = np.diff(arrays["radius"])
-    if np.all(steps < 0):
-        arrays = {k: v[::-1].copy() for k, v in arrays.items()}
-        steps = np.diff(arrays["radius"])
-    radius = arrays["radius"]
-    if not np.all(steps > 0):
-        j = _first(steps <= 0) if np.any(steps > 0) else 0
-        kind = "repeated" if np.any(steps == 0) else "not sorted"
-        raise InputError(
-            f"radius: station radii are {kind} (e.g. {radius[j]:g} then {radius[j + 1]:g}); list them "
-            "strictly increasing (root to tip) or strictly decreasing (tip to root), each station once",
-            field="radius", value=radius[j + 1])
-    if radius[0] < 0:
-        raise InputError(f"radius: the innermost station is at {radius[0]:g} < 0; radii are measured from "
-                         "the axis of rotation and must be >= 0", field="radius", value=radius[0])
-    length = radius[-1] - radius[0]
-    if length < LIMITS["length"].low:
-        raise InputError(f"radius: the blade is {length:g} long (tip radius minus root radius), shorter than "
-                         f"{LIMITS['length'].low:g} length units (mykl.checks.LIMITS)", field="radius", value=length)
-    lim = LIMITS["radius"]
-    if radius[-1] > lim.high:
-        raise InputError(f"radius: the tip radius {radius[-1]:g} is outside the accepted range {lim.low:g} to "
-                         f"{lim.high:g} {lim.unit} (mykl.checks.LIMITS)", field="radius", value=radius[-1])
-    short = steps < LIMITS["segment"].low * radius[-1]
-    if short.any():
-        j = _first(short)
-        raise InputError(f"radius: the segment from {radius[j]:.17g} to {radius[j + 1]:.17g} is shorter than "
-                         f"{LIMITS['segment'].low:g} of the tip radius (mykl.checks.LIMITS['segment']), below the "
-                         "rounding of the radii; merge the two stations", field="radius", value=radius[j + 1])
-    return arrays
-
-
-def _check_magnitudes(key: str, values: np.ndarray, radius: np.ndarray, limit: str, zero_ok: bool) -> None:
-    """Every value of ``key`` within ``LIMITS[limit]`` (0 also allowed where ``zero_ok``)."""
-    lim = LIMITS[limit]
-    bad = ((values < lim.low) | (values > lim.high)) & ~((values == 0) & zero_ok)
-    if bad.any():
-        j = _first(bad)
-        raise InputError(f"{key}: the value {values[j]:g} at the station at radius {radius[j]:g} is outside the "
-                         f"accepted range {lim.low:g} to {lim.high:g} {lim.unit}" + (" (or 0)" if zero_ok else "")
-                         + " (mykl.checks.LIMITS)", field=key, value=values[j])
-
-
-def _check_physics(arrays: dict[str, np.ndarray]) -> None:
-    """Masses >= 0 and some outboard, stiffnesses > 0 inboard of every station, twist angles in range."""
-    radius, mass = arrays["radius"], arrays["mass"]
-    if np.any(mass < 0):
-        raise InputError(f"mass: station at radius {radius[np.argmin(mass)]:g} has a negative mass {mass.min():g}; "
-                         "masses must be >= 0", field="mass", value=mass.min())
-    if not np.any(mass[1:] > 0):
-        raise InputError("mass: every station outboard of the root has zero mass, so the blade has no modes; "
-                         "give the stations their masses", field="mass")
-    _check_magnitudes("mass", mass, radius, "mass", zero_ok=True)
-    for key in ("ei_flat", "ei_edge"):
-        seg = arrays[key][1:]
-        if np.any(seg <= 0):
-            j = int(np.argmin(seg)) + 1
-            raise InputError(f"{key}: the segment inboard of the station at radius {radius[j]:g} has stiffness "
-                             f"{seg.min():g}; bending stiffness must be > 0", field=key, value=seg.min())
-        if arrays[key][0] < 0:
-            raise InputError(f"{key}: the root station's value {arrays[key][0]:g} is negative "
-                             "(it is unused, but must be >= 0)", field=key, value=arrays[key][0])
-        _check_magnitudes(key, arrays[key][1:], radius[1:], "ei", zero_ok=False)
-        _check_magnitudes(key, arrays[key][:1], radius[:1], "ei", zero_ok=True)
-    _check_magnitudes("twist", arrays["twist"], radius, "twist", zero_ok=True)
-
-
-def _check_hinge(hinge_offset: Any, root: str, radius: np.ndarray) -> None:
-    if hinge_offset is None:
-        return
-    if root != "hinged":
-        raise InputError("hinge_offset: given for a hingeless blade; a hingeless blade is clamped at its "
-                         "innermost station and has no hinge", field="hinge_offset", value=hinge_offset)
-    e = check_range("hinge_offset", hinge_offset, "radius", "a radius")
-    if abs(e - radius[0]) > 1e-9 * max(1.0, abs(radius[-1])):
-        raise InputError(
-            f"hinge_offset: no station at the hinge radius {e:g} (the innermost station is at {radius[0]:g}); "
-            "the hinge is the innermost station, so add a station at the hinge radius or correct hinge_offset",
-            field="hinge_offset", value=hinge_offset)
 @dataclass(frozen=True, eq=False)
 class Blade:
     """A lumped rotor blade for the Myklestad-Prohl analysis.
@@ -268,32 +135,30 @@ class Blade:
     _segments: np.ndarray = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
+        """Check every field (`mykl.blade_checks`), store the station arrays root first and read-only."""
         radius = as_array("radius", self.radius)
         n = radius.size
         arrays = {"radius": radius, "mass": as_array("mass", self.mass), "ei_flat": as_array("ei_flat", self.ei_flat)}
         arrays["ei_edge"] = arrays["ei_flat"].copy() if self.ei_edge is None else as_array("ei_edge", self.ei_edge)
         arrays["twist"] = np.zeros(n) if self.twist is None else as_array("twist", self.twist, n)
         arrays.update({key: as_array(key, getattr(self, key)) for key in given_sections(self)})
-        _check_sizes(arrays)
-        _check_root(self.root)
+        check_sizes(arrays)
+        check_root(self.root)
         check_units(self.units)
-        _check_text("name", self.name)
-        _check_text("source", self.source)
-        _check_finite(arrays)
-        arrays = _sorted_root_first(arrays)
-        _check_physics(arrays)
+        check_text("name", self.name)
+        check_text("source", self.source)
+        arrays, seg = checked_stations(arrays)
         check_sections(arrays, arrays["radius"])
         object.__setattr__(self, "pitch_link_stiffness", pitch_link(self.pitch_link_stiffness))
         if self.nominal_rpm is not None:
             check_rpm(self.nominal_rpm, "nominal_rpm")
-        _check_hinge(self.hinge_offset, self.root, arrays["radius"])
+        check_hinge(self.hinge_offset, self.root, arrays["radius"])
         for key, value in check_hardware(self.root, arrays["radius"], self.flap_spring, self.lag_spring,
                                          self.lag_damper, self.lag_hinge_offset).items():
             object.__setattr__(self, key, value)
         for key, arr in arrays.items():
             arr.setflags(write=False)
             object.__setattr__(self, key, arr)
-        seg = np.diff(arrays["radius"])
         seg.setflags(write=False)
         object.__setattr__(self, "_segments", seg)
 
@@ -359,14 +224,48 @@ class Blade:
         """
         return self.replace(**tip_mass_changes(self, mass, cg_offset, flap_inertia, lag_inertia))
 
-    @property
+    # ------------------------------------------- derived data, computed once (a Blade is immutable)
+    @cached_property
     def total_mass(self) -> float:
+        """Sum of the station masses (mass)."""
         return float(self.mass.sum())
+
+    @cached_property
+    def _min_segment_ei(self) -> float:
+        """The smallest bending stiffness of any segment, flatwise or edgewise (stiffness; the root
+        station's unused value left out): the softest bending scale of `mykl.options.SolverOptions`."""
+        return min(float(np.min(self.ei_flat[1:])), float(np.min(self.ei_edge[1:])))
+
+    @cached_property
+    def _mean_segment_ei(self) -> float:
+        """The mean bending stiffness of the segments, flatwise and edgewise together (stiffness;
+        the state scaling of `mykl.transfer.state_scale`)."""
+        return float(np.mean(np.concatenate([self.ei_flat[::-1][:-1], self.ei_edge[::-1][:-1]])))
+
+    @cached_property
+    def _softer_segment_ei(self) -> np.ndarray:
+        """(n_seg,) tip first: the smaller of each segment's flatwise and edgewise stiffness (stiffness)."""
+        ei = np.minimum(self.ei_flat[::-1][:-1], self.ei_edge[::-1][:-1])
+        ei.setflags(write=False)
+        return ei
+
+    @cached_property
+    def _first_moments(self) -> np.ndarray:
+        """(n_seg,) tip first: ``sum(m r)`` over the stations outboard of each segment (mass x length),
+        its centrifugal tension per unit ``Omega^2`` (thesis Eq. 24; `mykl.transfer.tensions`)."""
+        moments = np.cumsum(self.mass[::-1] * self.radius[::-1])[:-1]
+        moments.setflags(write=False)
+        return moments
+
+    @cached_property
+    def _mass_moment(self) -> float:
+        """``sum(m r)`` over every station (mass x length): the root tension per unit ``Omega^2``."""
+        return float(np.sum(self.mass * self.radius))
 
     def centrifugal_force(self, rpm: float) -> float:
         """Centrifugal tension at the root station, sum of m_i Omega^2 r_i (thesis Eq. 24), force units."""
         omega = check_rpm(rpm) * RPM_TO_RAD_S
-        return float(np.sum(self.mass * self.radius) * omega**2)
+        return self._mass_moment * omega**2
 
     # ----------------------------------------------------------- constructors
     @classmethod
@@ -391,20 +290,22 @@ class Blade:
         segments = check_count("segments", segments, what="a number of segments")
         root_radius = check_range("root_radius", root_radius, "radius", "a radius")
         twist = check_angle("twist", twist)
-        radius = root_radius + length * np.linspace(0.0, 1.0, segments + 1)
+        fraction = np.arange(segments + 1) * (1.0 / segments)  # np.linspace(0, 1, segments + 1), bit for bit
+        fraction[-1] = 1.0
+        radius = root_radius + length * fraction
         dm = mass_per_length * length / segments
         mass = np.full(segments + 1, dm)
-        mass[[0, -1]] = dm / 2
+        mass[0] = mass[-1] = dm / 2
         ei_e = ei_flat if ei_edge is None else ei_edge
-        share = mass / mass_per_length  # the length of blade each station carries
-        for key, value, per in (("gj", gj, None), ("flap_inertia", flap_inertia, share),
-                                ("lag_inertia", lag_inertia, share), ("cg_offset", cg_offset, None)):
-            if value is not None:
-                kwargs[key] = np.full(segments + 1, check_finite(key, value)) * (1.0 if per is None else per)
+        for key, value, per in (("gj", gj, False), ("flap_inertia", flap_inertia, True),
+                                ("lag_inertia", lag_inertia, True), ("cg_offset", cg_offset, False)):
+            if value is not None:  # per unit length: times the length of blade each station carries
+                kwargs[key] = np.full(segments + 1, check_finite(key, value)) * (mass / mass_per_length if per else 1.0)
         try:
             return cls(radius=radius, mass=mass, ei_flat=np.full(segments + 1, float(ei_flat)),
                        ei_edge=np.full(segments + 1, float(ei_e)), root=root, units=units,
-                       twist=twist * (radius - root_radius) / length,
+                       twist=None if twist == 0.0 and math.copysign(1.0, twist) > 0 else  # None: zeros
+                       twist * (radius - root_radius) / length,
                        name=name or f"uniform {root} blade, {segments} segments", **kwargs)
         except InputError as exc:
             if exc.field != "mass":

@@ -139,6 +139,8 @@ def check_keys(where: str, given: Iterable[Any], allowed: Iterable[str], kind: s
 
 def as_number(name: str, value: Any, what: str = "a number") -> float:
     """``value`` as a float: refuses booleans, text, None and values too large for a float (not finiteness)."""
+    if type(value) is float:  # the usual case: nothing to refuse or convert
+        return value
     if isinstance(value, (bool, np.bool_)):
         raise InputError(f"{name}: {shown(value)} is a boolean, not {what}", field=name, value=value)
     if value is None or isinstance(value, (str, bytes)) or np.ndim(value) != 0:

@@ -48,6 +48,9 @@ The coupled state is ``[S_F, M_F, theta_F, Z, S_E, M_E, theta_E, X]``.
 
 from __future__ import annotations
 
+import ast
+import inspect
+import math
 from collections.abc import Callable
 from functools import cache, lru_cache
 
@@ -193,16 +196,54 @@ def coupled_field_matrix(kind: str = "exact") -> sp.Matrix:
 
 
 # ---------------------------------------------------------------- numerics
-def _series(e: np.ndarray, k: int) -> np.ndarray:
+#: 2**-55: a term below this fraction of the first one is below half a unit in the last place of the sum
+#: (the sum is at least its first term), with a factor 2 to spare for the term's own rounding
+_NEGLIGIBLE = 2.0**-55
+
+
+def _terms_needed(e_max: float, k: int) -> int:
+    """How many terms of `_series` (at most 12) can change its sum in floating point for ``0 <= e <= e_max``.
+
+    Term ``j`` is at most its value at ``e_max``; once that is below `_NEGLIGIBLE` times the first term
+    (and so, as the terms fall, is every later one) adding it leaves the rounded sum unchanged, bit for
+    bit. A NaN ``e_max`` asks for every term.
+    """
+    ratio = 1.0
+    for j in range(1, 12):
+        ratio *= e_max / ((2 * j + k) * (2 * j + k + 1))
+        if ratio < _NEGLIGIBLE:
+            return j
+    return 12
+
+
+def _series(e: np.ndarray, k: int | tuple[int, ...]) -> np.ndarray:
     """The Taylor series ``sum_j e^j / (2j + k + 1)!`` of `phi_c2` (``k = 1``: 1/2 + e/24 + ...) and of
-    `phi_s3` (``k = 2``: 1/6 + e/120 + ...), 12 terms (error < 1e-17 at e = 1)."""
-    term = np.full_like(e, 0.5 if k == 1 else 1.0 / 6.0)
+    `phi_s3` (``k = 2``: 1/6 + e/120 + ...), 12 terms (error < 1e-17 at e = 1), for ``|e| < 1``.
+
+    ``k`` may be a tuple: one series per entry, stacked on a new first axis (``e`` broadcast). The
+    terms that cannot change the rounded sum (`_terms_needed`) are left out: the result is the same to
+    the last bit as the full 12 terms'.
+    """
+    ks = (k,) if isinstance(k, int) else k
+    table = _series_table(ks, e.ndim)
+    term = table[0] * np.ones_like(e)
     acc = term.copy()
-    for j in range(1, 12):  # term_j = term_{j-1} e / ((2j + k)(2j + k + 1))
+    needed = _terms_needed(float(np.abs(e).max()), min(ks)) if e.size else 1
+    for j in range(1, needed):  # term_j = term_{j-1} e / ((2j + k)(2j + k + 1))
         term *= e
-        term /= (2 * j + k) * (2 * j + k + 1)
+        term /= table[j]
         acc += term
-    return acc
+    return acc[0] if isinstance(k, int) else acc
+
+
+@cache
+def _series_table(ks: tuple[int, ...], ndim: int) -> np.ndarray:
+    """`_series`' first terms ``1/(k + 1)!`` (row 0) and divisors ``(2j + k)(2j + k + 1)`` (row j), (12, len(ks),
+    1, ...) with ``ndim`` trailing axes of length 1 (to broadcast against ``e``)."""
+    rows = [[1.0 / math.factorial(q + 1)] + [float((2 * j + q) * (2 * j + q + 1)) for j in range(1, 12)] for q in ks]
+    table = np.array(rows).T.reshape((12, len(ks)) + (1,) * ndim)
+    table.setflags(write=False)
+    return table
 
 
 def _phi(e: np.ndarray, k: int, large: Callable[[np.ndarray, np.ndarray], np.ndarray]) -> np.ndarray:
@@ -218,30 +259,86 @@ def _phi(e: np.ndarray, k: int, large: Callable[[np.ndarray, np.ndarray], np.nda
     return out
 
 
+def _c2_large(big: np.ndarray, x: np.ndarray) -> np.ndarray:
+    return (np.cosh(x) - 1.0) / big
+
+
+def _s3_large(big: np.ndarray, x: np.ndarray) -> np.ndarray:
+    return (np.sinh(x) - x) / (big * x)
+
+
 def phi_c2(e: np.ndarray) -> np.ndarray:
     """``(cosh(sqrt e) - 1)/e`` for ``e >= 0``; Taylor series below e = 1 (exact to rounding)."""
-    return _phi(e, 1, lambda big, x: (np.cosh(x) - 1.0) / big)
+    return _phi(e, 1, _c2_large)
 
 
 def phi_s3(e: np.ndarray) -> np.ndarray:
     """``(sinh(sqrt e) - sqrt e)/e^1.5`` for ``e >= 0``; Taylor series below e = 1."""
-    return _phi(e, 2, lambda big, x: (np.sinh(x) - x) / (big * x))
+    return _phi(e, 2, _s3_large)
+
+
+def phi_pair(e: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``(phi_c2(e), phi_s3(e))``, the same values, the two series summed together (one pass)."""
+    e = np.asarray(e, dtype=float)
+    if not (e < 1.0).all():
+        return phi_c2(e), phi_s3(e)
+    c2, s3 = _series(e, (1, 2))
+    return c2, s3
 
 
 def _lambdify_matrix(matrix: sp.Matrix, args: tuple) -> Callable[..., np.ndarray]:
-    """NumPy function of ``args`` returning ``matrix`` with shape ``broadcast(args) + matrix.shape``."""
-    entries = [sp.lambdify(args, e, modules="numpy") for e in matrix]
+    """NumPy function of ``args`` returning ``matrix`` with shape ``broadcast(args) + matrix.shape``.
+
+    Each nonzero entry is evaluated as `sympy.lambdify` prints it; the zero entries are left at 0. A
+    subexpression printed the same in several entries (``cos(beta)``, ``S_3*T*l**3/EI``) is evaluated
+    once (`_shared`): the same operations on the same operands, so the same values to the last bit.
+    """
+    nonzero = [k for k, e in enumerate(matrix) if e != 0]
+    entries = _shared(sp.lambdify(args, tuple(matrix[k] for k in nonzero), modules="numpy"))
     shape = matrix.shape
 
     def f(*values):
         values = [np.asarray(v, dtype=float) for v in values]
         bshape = np.broadcast_shapes(*(v.shape for v in values))
-        out = np.empty(bshape + (len(entries),))
-        for k, fn in enumerate(entries):
-            out[..., k] = fn(*values)
+        out = np.zeros(bshape + (len(matrix),))
+        for k, value in zip(nonzero, entries(*values)):
+            out[..., k] = value
         return out.reshape(bshape + shape)
 
     return f
+
+
+def _shared(generated: Callable[..., tuple]) -> Callable[..., tuple]:
+    """``generated`` (a lambdified function returning a tuple of expressions) with every repeated
+    subexpression computed once.
+
+    Its source is parsed and each operation (arithmetic, call) becomes one assignment, keyed by its
+    text with its operands already named: identical text, identical operands, one evaluation. The
+    order and grouping of the operations inside each expression are those printed.
+    """
+    tree = ast.parse(inspect.getsource(generated))
+    func = tree.body[0]
+    ret = func.body[-1]
+    names: dict[str, str] = {}
+    body: list[ast.stmt] = []
+
+    class Name(ast.NodeTransformer):
+        def generic_visit(self, node):
+            node = super().generic_visit(node)
+            if not isinstance(node, (ast.BinOp, ast.UnaryOp, ast.Call)):
+                return node
+            key = ast.dump(node)
+            if key not in names:
+                names[key] = f"_t{len(names)}"
+                body.append(ast.Assign(targets=[ast.Name(names[key], ast.Store())], value=node))
+            return ast.Name(names[key], ast.Load())
+
+    ret.value = Name().visit(ret.value)
+    func.body = body + [ret]
+    func.name = "_shared"
+    namespace: dict = {}
+    exec(compile(ast.fix_missing_locations(tree), "<mykl.derivation>", "exec"), generated.__globals__, namespace)
+    return namespace["_shared"]
 
 
 @cache
@@ -259,7 +356,7 @@ def numeric_field(kind: str) -> Callable[..., np.ndarray]:
     def exact(T_, l_, EI_):
         T_, l_, EI_ = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (T_, l_, EI_)))
         e = T_ * l_**2 / EI_
-        return raw(T_, l_, EI_, phi_c2(e), phi_s3(e))
+        return raw(T_, l_, EI_, *phi_pair(e))
 
     return exact
 

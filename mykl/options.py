@@ -145,8 +145,7 @@ class SolverOptions:
         modes told from rounding: an `InputError` naming ``rpm`` says so, with the slowest speed
         that can be resolved.
         """
-        ei = min(float(np.min(blade.ei_flat[1:])), float(np.min(blade.ei_edge[1:])))
-        bend = ei / ((blade.total_mass + extra_mass) * max(blade.length, 1e-300) ** 3)
+        bend = blade._min_segment_ei / ((blade.total_mass + extra_mass) * max(blade.length, 1e-300) ** 3)
         if Om == 0.0:
             return self.rigid_tol * bend
         floor = self.rigid_floor * bend

@@ -49,7 +49,7 @@ SLOPES = {"flatwise": (1,), "edgewise": (3,), "coupled": (1, 3)}
 
 def has_rotary_inertia(blade: Blade) -> bool:
     """Whether any station of ``blade`` has a nonzero ``flap_inertia`` or ``lag_inertia``."""
-    return bool(np.any(blade.section("flap_inertia") != 0) or np.any(blade.section("lag_inertia") != 0))
+    return any(value is not None and bool(np.any(value)) for value in (blade.flap_inertia, blade.lag_inertia))
 
 
 def rotary_blocks(blade: Blade, axis: str, pitch: float = 0.0) -> tuple[np.ndarray, np.ndarray]:

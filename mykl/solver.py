@@ -63,9 +63,8 @@ def frequency_scale(blade: Blade, Om: float) -> float:
     ``Om^2 + min(EI) / (sum(m) L^3)``: the rigid-mode threshold and the start of the search
     are taken relative to it (see `SolverOptions.rigid_tol`).
     """
-    ei = min(float(np.min(blade.ei_flat[1:])), float(np.min(blade.ei_edge[1:])))
     length = max(blade.length, 1e-300)
-    return Om**2 + ei / (blade.total_mass * length**3)
+    return Om**2 + blade._min_segment_ei / (blade.total_mass * length**3)
 
 
 # ------------------------------------------------------------------ the checked problem

@@ -172,16 +172,15 @@ def tensions(blade: Blade, Om2: float | np.ndarray) -> np.ndarray:
     ``T`` of the segment inboard of a station is ``Omega^2 sum(m r)`` over the stations outboard of
     it; ``Om2`` in rad^2/s^2, T in the blade's force unit. ``blade`` is the analysed blade.
     """
-    r = blade.radius[::-1]
-    first_moment = np.cumsum(blade.mass[::-1] * r)[:-1]
+    first_moment = blade._first_moments  # computed once per blade
+    if isinstance(Om2, float):
+        return Om2 * first_moment
     return np.multiply.outer(np.asarray(Om2, dtype=float), first_moment)
 
 
 def check_tension(blade: Blade, tension: np.ndarray, rpm: float, x_max: float) -> None:
     """Refuse a speed whose tension makes a segment's bending a boundary layer (``l sqrt(T/EI) > x_max``)."""
-    lengths = -np.diff(blade.radius[::-1])
-    ei_min = np.minimum(blade.ei_flat[::-1][:-1], blade.ei_edge[::-1][:-1])
-    x_seg = float(np.max(lengths * np.sqrt(tension / ei_min)))
+    x_seg = float(np.max(blade.segment_lengths[::-1] * np.sqrt(tension / blade._softer_segment_ei)))
     if x_seg > x_max:
         raise InputError(
             f"rpm: at {rpm:g} RPM a segment is so strongly tensioned (l sqrt(T/EI) = {x_seg:.3g} > {x_max:g}) "
@@ -197,7 +196,7 @@ def segment_fields(blade: Blade, tension: np.ndarray, axis: str, convention: str
     D = 4 (flatwise, edgewise) or 8 (coupled: the principal-axis blocks rotated by the segment's
     midpoint twist plus ``pitch``, degrees).
     """
-    lengths = -np.diff(blade.radius[::-1])
+    lengths = blade.segment_lengths[::-1].copy()  # tip first, contiguous (NumPy's power may differ by layout)
     field = numeric_field("exact" if convention == "default" else "thesis")
     ei_f, ei_e = blade.ei_flat[::-1][:-1], blade.ei_edge[::-1][:-1]
     if axis != "coupled":
@@ -218,10 +217,8 @@ def state_scale(blade: Blade, tension_max: float, dim: int) -> np.ndarray:
     ``tension_max`` is the largest segment tension (force).
     """
     L = max(blade.length, 1e-300)
-    ei = np.concatenate([blade.ei_flat[::-1][:-1], blade.ei_edge[::-1][:-1]])  # the segments', tip first
-    stiff = float(np.mean(ei)) / L**3 + tension_max / L
-    one = np.array([1.0 / (stiff * L), 1.0 / (stiff * L**2), 1.0, 1.0 / L])
-    return np.tile(one, dim // 4)
+    stiff = blade._mean_segment_ei / L**3 + tension_max / L  # the mean of the segments' EI, both directions
+    return np.array([1.0 / (stiff * L), 1.0 / (stiff * L**2), 1.0, 1.0 / L] * (dim // 4))
 
 
 def _as_analysed(blade: Blade, axis: str) -> Blade:
@@ -242,18 +239,16 @@ def _root(blade: Blade, axis: str, scale: np.ndarray) -> tuple[np.ndarray, tuple
     clamps the slope (no free dof), a finite one leaves it free with stiffness ``K``.
     """
     dirs = ("flatwise", "edgewise") if axis == "coupled" else (axis,)
-    D = 4 * len(dirs)
-    rows, free, k_free = [], [], []
+    matrix = np.zeros((2 * len(dirs), 4 * len(dirs)))
+    free, k_free = [], []
     for q, direction in enumerate(dirs):
         k = root_spring(blade, direction)
         k_scaled = k * scale[4 * q + 1] / scale[4 * q + 2]  # M_s = scale_M M, theta_s = theta
-        block = np.zeros((2, D))
-        block[:, 4 * q:4 * q + 4] = root_condition(k_scaled)
-        rows.append(block)
+        matrix[2 * q:2 * q + 2, 4 * q:4 * q + 4] = root_condition(k_scaled)
         if not math.isinf(k):
             free.append(2 * q + 1)
             k_free.append(k_scaled)
-    return np.concatenate(rows), tuple(free), np.array(k_free)
+    return matrix, tuple(free), np.array(k_free)
 
 
 def _apply_point(W: np.ndarray, m: float, w2: np.ndarray, shift: np.ndarray, dim: int,
