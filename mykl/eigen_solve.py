@@ -275,53 +275,69 @@ def certify(system: LumpedSystem, raw: np.ndarray, x: np.ndarray, elements: np.n
     mass = np.einsum("snk,snk->sk", x, Mx)
     if vector_error is None:
         energy, rounding, Kx = energies_and_forces(system, elements, omega2, tension, x)
+        r = Kx - Mx * (energy / mass)[:, None, :]  # the residual relative to the forces, squared
+        residual2 = (np.einsum("snk,snk->sk", r, r) / np.maximum(np.einsum("snk,snk->sk", Kx, Kx), 1e-300)).tolist()
+        vector_error = [None] * len(rigid)
     else:
         energy, rounding = total_energy(elements, system, omega2, tension, x)
+        residual2, vector_error = [None] * len(rigid), vector_error.tolist()
     w2 = energy / mass
-    err = rounding / mass + (_vector_error(raw, w2, repeat_tol) if vector_error is None else vector_error)
-    if vector_error is None:  # the residual relative to the forces, squared; before rigid modes replace columns
-        r = Kx - Mx * w2[:, None, :]
-        residual2 = np.einsum("snk,snk->sk", r, r) / np.maximum(np.einsum("snk,snk->sk", Kx, Kx), 1e-300)
-    ranks = [min(modes.shape[1], w2.shape[1]) for modes in rigid]
-    elastic = np.arange(w2.shape[1]) >= np.array(ranks)[:, None]  # the lowest r of each speed are its rigid modes
-    for s, (modes, r) in enumerate(zip(rigid, ranks)):
-        if r:
-            w2[s, :r] = 0.0
-            x[s, :, :r] = modes[:, :r]
-    unstable = (elastic & (w2 < -np.maximum(err, delta[:, None]))).any(axis=1)
-    unresolved = (elastic & (err > ACCURACY * np.abs(w2))).any(axis=1)
-    if vector_error is None:
-        rough = (elastic & (w2 > delta[:, None]) & (residual2 > RESIDUAL_LIMIT**2)).any(axis=1)
-    else:
-        rough = np.zeros(w2.shape[0], dtype=bool)
-    estimate = np.where(elastic, np.maximum(w2, 0.0), 0.0)
-    w2[np.abs(w2) <= delta[:, None]] = 0.0  # the rigid-mode rule of `SolverOptions.rigid_threshold`
-    if (w2[:, 1:] < w2[:, :-1]).any():  # already ascending (the usual case): the stable order is itself
-        order = np.argsort(w2, axis=1, kind="stable")
-        w2 = np.take_along_axis(w2, order, axis=1)
-        x = np.take_along_axis(x, order[:, None, :], axis=2)
-    return Certified(w2=w2, x=x, unstable=unstable, unresolved=unresolved, rough=rough, estimate=estimate)
+    rows = zip(raw.tolist(), w2.tolist(), (rounding / mass).tolist(), residual2, vector_error, rigid, delta.tolist())
+    judged = [_judged(*row, repeat_tol) for row in rows]
+    w2 = np.array([j[0] for j in judged]).reshape(w2.shape)
+    for s, (modes, j) in enumerate(zip(rigid, judged)):
+        r = min(modes.shape[1], w2.shape[1])
+        x[s, :, :r] = modes[:, :r]
+        if j[1] != sorted(j[1]):
+            x[s] = x[s][:, j[1]]
+    flags = np.array([j[2:5] for j in judged], dtype=bool).reshape(len(judged), 3)
+    return Certified(w2=w2, x=x, unstable=flags[:, 0], unresolved=flags[:, 1], rough=flags[:, 2],
+                     estimate=np.array([j[5] for j in judged]).reshape(w2.shape))
 
 
-def _vector_error(raw: np.ndarray, w2: np.ndarray, repeat_tol: float) -> np.ndarray:
-    """Bound on the Rayleigh quotients' error from the eigenvectors' (second order: ``e^2 / gap``).
+def _judged(raw: list, w2: list, rounding: list, residual2: list | None, vector_error: list | None,
+            rigid: np.ndarray, delta: float, repeat_tol: float) -> tuple:
+    """The rules of `certify` at one speed, on its k values (plain floats: k is a handful).
 
-    ``raw`` are the eigensolver's eigenvalues, ``w2`` the Rayleigh quotients (..., k; any leading
-    speed axes): their difference measures the solver's error ``e``, and the eigenvector's error
-    is ``e / gap`` to the nearest other root. Two roots equal to ``repeat_tol`` *of themselves* are
-    one eigenspace, whose basis does not matter; roots that are merely small beside the largest are
-    not (the near-rigid flap and lag of a hinged blade turning very slowly: their vectors mix, and
-    the mixing is what the gap between them measures).
+    ``w2`` the Rayleigh quotients, ``rounding`` their rounding bounds (relative to the modal masses),
+    ``residual2`` the squared relative residuals (None: not checked), ``vector_error`` the bound from the
+    vectors (None: `_vector_error`). The lowest ``r`` (the rigid modes' count) are exact zeros. Returns
+    ``(w2, order, unstable, unresolved, rough, estimate)``: the values in ascending order, the stable
+    order of the columns, and the flags and estimates of `Certified`.
     """
-    size = np.abs(w2)
-    other = np.abs(w2[..., None, :] - w2[..., :, None])  # (..., k, k)
-    other[other <= repeat_tol * np.maximum(size[..., None, :], size[..., :, None])] = np.inf
-    gap = other.min(axis=-1, initial=np.inf)
-    alone = ~np.isfinite(gap)  # no other distinct root: the root itself (or the rounding floor) is the gap
-    if alone.any():
-        scale = np.maximum(np.max(size, axis=-1, initial=0.0), 1e-300)[..., None]
-        gap = np.where(alone, np.maximum(size, 1e-300 * scale), gap)
-    return (raw - w2) ** 2 / gap
+    k = len(w2)
+    r = min(rigid.shape[1], k)
+    vec = _vector_error(raw, w2, repeat_tol) if vector_error is None else vector_error
+    err = [a + b for a, b in zip(rounding, vec)]
+    w2 = [0.0] * r + w2[r:]
+    elastic = range(r, k)
+    unstable = any(w2[i] < -max(err[i], delta) for i in elastic)
+    unresolved = any(err[i] > ACCURACY * abs(w2[i]) for i in elastic)
+    rough = residual2 is not None and any(w2[i] > delta and residual2[i] > RESIDUAL_LIMIT**2 for i in elastic)
+    estimate = [0.0] * r + [max(v, 0.0) for v in w2[r:]]
+    w2 = [0.0 if abs(v) <= delta else v for v in w2]  # the rigid-mode rule of `SolverOptions.rigid_threshold`
+    order = sorted(range(k), key=w2.__getitem__)  # stable: equal values keep their order
+    return [w2[i] for i in order], order, unstable, unresolved, rough, estimate
+
+
+def _vector_error(raw: list, w2: list, repeat_tol: float) -> list:
+    """Bound on the Rayleigh quotients' error from the eigenvectors' (second order: ``e^2 / gap``), one speed.
+
+    ``raw`` are the eigensolver's eigenvalues, ``w2`` the Rayleigh quotients (k floats): their difference
+    measures the solver's error ``e``, and the eigenvector's error is ``e / gap`` to the nearest other
+    root. Two roots equal to ``repeat_tol`` *of themselves* are one eigenspace, whose basis does not
+    matter; roots that are merely small beside the largest are not (the near-rigid flap and lag of a
+    hinged blade turning very slowly: their vectors mix, and the mixing is what the gap between them
+    measures). A root with no other distinct root beside it takes itself (or the rounding floor) as the gap.
+    """
+    size = [abs(v) for v in w2]
+    floor = 1e-300 * max(max(size, default=0.0), 1e-300)
+    out = []
+    for i, (e, v) in enumerate(zip(raw, w2)):
+        gaps = [abs(u - v) for j, u in enumerate(w2) if abs(u - v) > repeat_tol * max(size[i], size[j])]
+        gap = min(gaps) if gaps else max(size[i], floor)
+        out.append((e - v) ** 2 / gap)
+    return out
 
 
 class Unresolved(ArithmeticError):
