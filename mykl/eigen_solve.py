@@ -66,25 +66,28 @@ def massless(system: LumpedSystem) -> np.ndarray:
     return np.flatnonzero(~moving)
 
 
-def _condensed(K_bb: np.ndarray, K_ba: np.ndarray) -> np.ndarray:
+def _condensed(K_bb: np.ndarray, K_ba: np.ndarray, per_station: int) -> np.ndarray:
     """``K_bb^-1 K_ba``: the massless unknowns' static response to the moving ones.
 
-    ``K_bb``, the massless unknowns' stiffness, is banded (a chain of segments) and, for a blade
-    that is not statically unstable, positive definite: a banded Cholesky solve (LAPACK ``pbsv``,
-    cost linear in the stations) answers; otherwise the general solve does (its pivots then also
-    serve the unstable blade's diagnosis downstream).
+    ``K_bb``, the massless unknowns' stiffness, is banded: a segment couples the unknowns of two adjacent
+    stations, so with at most ``per_station`` massless unknowns at a station (ordered station by station)
+    its bandwidth is at most ``2 per_station - 1`` (tridiagonal for the slopes of a flatwise or edgewise
+    blade). For a blade that is not statically unstable it is positive definite: a banded Cholesky solve
+    (LAPACK ``ptsv`` or ``pbsv``, cost linear in the stations) answers; otherwise the general solve does.
     """
     import scipy.linalg.lapack as lapack
 
     nb = K_bb.shape[0]
     if nb == 0:
         return np.zeros(K_ba.shape)
-    rows, cols = np.nonzero(K_bb)
-    u = int(np.max(cols - rows, initial=0))  # the upper bandwidth
-    band = np.zeros((u + 1, nb))
-    for k in range(u + 1):
-        band[u - k, k:] = np.diagonal(K_bb, k)
-    _, R, info = lapack.dpbsv(band, K_ba)
+    u = min(2 * per_station - 1, nb - 1)
+    if u <= 1:
+        _, _, R, info = lapack.dptsv(np.diagonal(K_bb), np.diagonal(K_bb, 1), K_ba)
+    else:
+        band = np.zeros((u + 1, nb))
+        for k in range(u + 1):
+            band[u - k, k:] = np.diagonal(K_bb, k)
+        _, R, info = lapack.dpbsv(band, K_ba)
     return R if info == 0 else np.linalg.solve(K_bb, K_ba)
 
 
@@ -96,7 +99,7 @@ def _dense(system: LumpedSystem, select: dict) -> Eigenpairs:
     b = massless(system)
     K_b = K.take(b, axis=0)
     K_ba = K_b.take(a, axis=1)
-    R = _condensed(K_b.take(b, axis=1), K_ba)
+    R = _condensed(K_b.take(b, axis=1), K_ba, int(np.bincount(system.free[b] // system.per_station).max(initial=0)))
     K_c = K.take(a, axis=0).take(a, axis=1) - K_ba.T @ R
     if system.diagonal_mass:
         s = 1.0 / np.sqrt(system.mass_diagonal[a])
