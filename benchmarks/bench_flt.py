@@ -30,6 +30,7 @@ from pathlib import Path  # noqa: E402
 import numpy as np  # noqa: E402
 
 import mykl  # noqa: E402
+from mykl.resample import tributary_edges  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).parent))
 from bench_peers import timed  # noqa: E402
@@ -41,7 +42,7 @@ def blade() -> mykl.Blade:
     r = np.linspace(2.0, 30.0, 50)
     x = (r - r[0]) / (r[-1] - r[0])
     taper = 1.4 - 0.8 * x
-    share = np.gradient(r)  # the length of blade each station carries
+    share = np.diff(tributary_edges(r))  # the length of blade each station carries (half a segment at the ends)
     mass = 60.0 * taper * share
     return mykl.Blade(radius=r, mass=mass, ei_flat=4e7 * taper**4, ei_edge=3e8 * taper**4, gj=2e6 * taper**4,
                       flap_inertia=0.02 * taper * share, lag_inertia=(0.6 * taper**2 + 60.0 * taper * 0.05**2) * share,
