@@ -9,6 +9,7 @@ transfer-matrix method's, and the two report their shapes through one function
 from __future__ import annotations
 
 import dataclasses
+import functools
 
 import numpy as np
 
@@ -33,30 +34,68 @@ def states(system: LumpedSystem, x: np.ndarray, w2: np.ndarray, elements: np.nda
     (the outer end of the segment inboard of it, as `mykl.solve` reports it); at the root, the
     root reaction: the inner end of the root segment less the root station's inertia (its mass
     does not move, Z = 0, but a free root slope turns its rotary inertia).
+
+    The segment end forces are the segment stiffness times the end displacements,
+    ``[-f_in, f_out] = E [d_in, d_out]`` (`mykl.eigen.segment_matrices`), for every segment and
+    mode at once, stations last so that each NumPy call runs along them (the returned array is a
+    transposed view: each component of a mode is contiguous along the stations). The sums over a
+    segment's end displacements run in their order (`_sum_over_columns`), as the former
+    `numpy.einsum` product formed them for two modes or more (bit for bit); for a single mode
+    that product summed in a vectorised order of its own, so its shears and moments differ at
+    their rounding level (a few 1e-12 of the largest shear at 66 segments).
     """
-    chain = system.chain
-    D = chain.dim
+    D = system.chain.dim
     d = D // 2
-    lay = _LAYOUT[D]
     n_st = system.analysed.n_stations
     E = system.elements if elements is None else elements  # (..., n_seg, 2d, 2d): rows [-f_in, f_out]
     lead, k = x.shape[:-2], x.shape[-1]
+    a = len(lead)
     full = np.zeros(lead + (n_st * d, k))
-    full[..., system.free, :] = x
-    disp = full.reshape(lead + (n_st, d, k))  # (..., station, d, k), scaled
-    both = np.concatenate([disp[..., :-1, :, :], disp[..., 1:, :, :]], axis=-2)  # (..., n_seg, 2d, k)
-    forces = np.einsum("...eij,...ejk->...eik", E, both)
-    f = np.empty(lead + (n_st, d, k))
-    f[..., 1:, :, :] = forces[..., d:, :]  # f_out of the segment inboard of each station
-    f[..., 0, :, :] = -forces[..., 0, :d, :]  # the root: f_in of the root segment
-    if np.any(system.mass_blocks[0]) or np.any(system.centrifugal[0]):  # f_n = f_{n+1} + (omega^2 M_n - K_n) d_n
+    free = system.free
+    first = n_st * d - free.size
+    if free.size and free[0] == first:  # the free unknowns are every slot from `first` on (ascending, unique)
+        full[..., first:, :] = x
+    else:
+        full[..., free, :] = x
+    # the arrays below put the stations (segments) last, so that each NumPy call runs along them
+    disp = np.ascontiguousarray(full.reshape(lead + (n_st, d, k)).transpose(*range(a), a + 1, a + 2, a))
+    both = np.concatenate([disp[..., :-1], disp[..., 1:]], axis=-3)  # (..., col, k, n_seg): [d_in, d_out]
+    Et = np.ascontiguousarray(E.transpose(*range(a), a + 2, a + 1, a))  # (..., col, row, n_seg)
+    forces = _sum_over_columns(Et[..., None, :, :] * both[..., None, :])  # (..., k, 2d, n_seg): [-f_in, f_out]
+    st = np.empty(lead + (k, D, n_st))  # rows [f, d] of each mode at each station
+    st[..., :d, 1:] = forces[..., d:, :]  # f_out of the segment inboard of each station
+    st[..., :d, 0] = -forces[..., :d, 0]  # the root: f_in of the root segment
+    st[..., d:, :] = disp.transpose(*range(a), a + 1, a, a + 2)
+    if free.size and free[0] < d and (system.mass_blocks[0].any() or system.centrifugal[0].any()):
+        # a root station that moves: f_0 = f_in + (omega^2 M_0 - K_0) d_0 (Z = 0: a free slope turns its inertia)
         Om2 = np.asarray(system.omega2 if omega2 is None else omega2, dtype=float)[..., None, None, None]
-        load = w2[..., :, None, None] * system.mass_blocks[0] - Om2 * system.centrifugal[0]  # (..., k, d, d)
-        f[..., 0, :, :] += np.einsum("...kij,...jk->...ik", load, disp[..., 0, :, :])
-    out = np.empty(lead + (k, n_st, D))
-    out[..., list(lay["force"])] = np.moveaxis(f, -1, -3)
-    out[..., list(lay["disp"])] = np.moveaxis(disp, -1, -3)
-    return out / chain.scale
+        load = w2[..., None, None, :] * system.mass_blocks[0][..., None] - Om2 * system.centrifugal[0][..., None]
+        load = load.transpose(*range(a), a + 1, a + 2, a)  # (..., j, k, i)
+        st[..., :d, :1] += _sum_over_columns(load[..., None] * disp[..., :, :, None, :1])
+    out = st[..., _slots(D), :] / system.chain.scale[:, None]
+    return out.transpose(*range(a), a, a + 2, a + 1)
+
+
+def _sum_over_columns(products: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+    """``products`` (..., j, k, i, n) summed over j, one term after the other in the order of j: each
+    (i, n) a matrix product's sum over its columns j as `numpy.einsum` forms it (bit for bit), at a
+    fraction of its cost for tiny matrices."""
+    out = np.add(products[..., 0, :, :, :], products[..., 1, :, :, :], out=out)
+    for j in range(2, products.shape[-4]):
+        out += products[..., j, :, :, :]
+    return out
+
+
+@functools.cache
+def _slots(D: int) -> np.ndarray:
+    """For each state component (`mykl.transfer._LAYOUT`), its row among ``[f, d]`` (forces, then the
+    displacements, as `states` computes them)."""
+    lay = _LAYOUT[D]
+    rows = np.empty(D, dtype=np.intp)
+    rows[list(lay["force"])] = np.arange(D // 2)
+    rows[list(lay["disp"])] = np.arange(D // 2, D)
+    rows.setflags(write=False)
+    return rows
 
 
 def solve_problem(pb) -> ModalResult:

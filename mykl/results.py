@@ -21,8 +21,9 @@ if TYPE_CHECKING:  # pragma: no cover
 
 
 def _freeze(obj: Any, name: str) -> None:
-    """Make the array attribute ``name`` of a frozen result a read-only array (copied if it was a view)."""
-    arr = np.array(getattr(obj, name), copy=True)
+    """Make the array attribute ``name`` of a frozen result a read-only C-contiguous copy (nothing the
+    caller holds can change it)."""
+    arr = np.array(getattr(obj, name), copy=True, order="C")
     arr.setflags(write=False)
     object.__setattr__(obj, name, arr)
 

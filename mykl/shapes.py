@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from .blade import Blade
-from .isolation import back_substitute, null_vectors, repeat_ranks
+from .isolation import back_substitute, null_vectors
 from .options import DEFAULT_OPTIONS, SolverOptions
 from .results import ModeShapes
 from .transfer import Chain, propagate
@@ -21,13 +21,10 @@ def mode_shapes(chain: Chain, blade: Blade, w2: np.ndarray,
     the basis that diagonalises the flatwise kinetic energy (pure flap and pure lag where the
     blade allows it).
     """
-    # group repeated roots (equal to rounding; the search may split a double root by a few ulp)
     w2 = np.array(w2, dtype=float)
-    tol = options.repeat_tol * max(float(np.max(np.abs(w2), initial=0.0)), 1e-300)
-    rank_in_group = repeat_ranks(w2, tol)
-    starts = np.flatnonzero(rank_in_group == 0)
-    groups = [(a, b) for a, b in zip(starts, list(starts[1:]) + [w2.size])]
-    for a, b in groups:
+    groups = repeat_groups(w2, options.repeat_tol)
+    rank_in_group = np.concatenate([np.arange(b - a) for a, b in groups])
+    for a, b in groups:  # a double root the search split by a few ulp: one value
         w2[a:b] = np.mean(w2[a:b])
     p = propagate(chain, w2, count=False, keep=True)
     c = null_vectors(chain.root_matrix @ p.states[-1], rank_in_group)
@@ -45,30 +42,33 @@ def shapes_from_states(states: np.ndarray, blade: Blade, w2: np.ndarray,
     and pure lag where the blade allows it); every mode is scaled to unit tip deflection
     (coupled: its larger tip component).
     """
-    w2 = np.asarray(w2, dtype=float)
-    tol = options.repeat_tol * max(float(np.max(np.abs(w2), initial=0.0)), 1e-300)
-    edges = np.flatnonzero(np.abs(np.diff(w2)) > tol) + 1
-    bounds = [0, *edges.tolist(), w2.size]
-    groups = list(zip(bounds[:-1], bounds[1:]))
     D = states.shape[-1]
     states = _with_hub_stations(states, blade)
-    defl = [3] if D == 4 else [3, 7]
-    for a, b in groups:
+    for a, b in repeat_groups(np.asarray(w2, dtype=float), options.repeat_tol):
         if b - a > 1:
-            states[a:b] = _split_group(states[a:b], blade.mass, defl)
+            states[a:b] = _split_group(states[a:b], blade.mass, [3] if D == 4 else [3, 7])
     if D == 4:
         tip = states[:, -1, 3]
     else:
         z, xx = states[:, -1, 3], states[:, -1, 7]
         tip = np.where(np.abs(z) >= np.abs(xx), z, xx)
-    tip = np.where(tip == 0, 1.0, tip)
-    states = states / tip[:, None, None]
+    if not tip.all():
+        tip = np.where(tip == 0, 1.0, tip)
+    # per unit tip deflection, each station's [S, M, theta, Z] of each direction (flatwise, edgewise)
+    q = (states / tip[:, None, None]).reshape(*states.shape[:2], D // 4, 4)
     if D == 4:
-        parts = [states[..., q] for q in (3, 2, 1, 0)]
-    else:
-        parts = [np.stack([states[..., q], states[..., q + 4]], axis=-1) for q in (3, 2, 1, 0)]
-    return ModeShapes(radius=blade.radius, deflection=parts[0], slope=parts[1], moment=parts[2],
-                      shear=parts[3], units=blade.units, coupled=D == 8)
+        q = q[..., 0, :]
+    return ModeShapes(radius=blade.radius, deflection=q[..., 3], slope=q[..., 2], moment=q[..., 1], shear=q[..., 0],
+                      units=blade.units, coupled=D == 8)
+
+
+def repeat_groups(w2: np.ndarray, repeat_tol: float) -> list[tuple[int, int]]:
+    """The runs ``[a, b)`` of repeated roots in ascending ``w2``: neighbours within ``repeat_tol``
+    times the largest ``|w2|`` (`mykl.options.SolverOptions.repeat_tol`) belong to one run."""
+    values = w2.tolist()
+    tol = repeat_tol * max(max(map(abs, values), default=0.0), 1e-300)
+    cuts = [i for i in range(1, len(values)) if abs(values[i] - values[i - 1]) > tol]
+    return list(zip([0, *cuts], [*cuts, len(values)]))
 
 
 def _with_hub_stations(states: np.ndarray, blade: Blade) -> np.ndarray:
@@ -90,6 +90,7 @@ def _split_group(states: np.ndarray, mass: np.ndarray, defl: list[int]) -> np.nd
     import scipy.linalg
 
     k = states.shape[0]
+    states = np.ascontiguousarray(states)  # the sums below then run in the same order whatever the layout
     flat = states.reshape(k, -1)
     gram = sum(np.einsum("ai,bi->ab", mass * states[:, :, q], states[:, :, q]) for q in defl)
     flap = np.einsum("ai,bi->ab", mass * states[:, :, defl[0]], states[:, :, defl[0]])
