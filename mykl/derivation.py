@@ -299,7 +299,8 @@ def _lambdify_matrix(matrix: sp.Matrix, args: tuple) -> Callable[..., np.ndarray
 
     def f(*values):
         values = [np.asarray(v, dtype=float) for v in values]
-        bshape = np.broadcast_shapes(*(v.shape for v in values))
+        shapes = {v.shape for v in values}
+        bshape = shapes.pop() if len(shapes) == 1 else np.broadcast_shapes(*shapes)
         out = np.zeros(bshape + (len(matrix),))
         for k, value in zip(nonzero, entries(*values)):
             out[..., k] = value
@@ -354,7 +355,9 @@ def numeric_field(kind: str) -> Callable[..., np.ndarray]:
     raw = _lambdify_matrix(exact_field_matrix(), (T, l, EI, c2, s3))
 
     def exact(T_, l_, EI_):
-        T_, l_, EI_ = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (T_, l_, EI_)))
+        T_, l_, EI_ = (np.asarray(a, dtype=float) for a in (T_, l_, EI_))
+        if not T_.shape == l_.shape == EI_.shape:
+            T_, l_, EI_ = np.broadcast_arrays(T_, l_, EI_)
         e = T_ * l_**2 / EI_
         return raw(T_, l_, EI_, *phi_pair(e))
 

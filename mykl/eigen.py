@@ -47,7 +47,7 @@ slopes); frequencies in rad/s.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cached_property, lru_cache
 
 import numpy as np
 
@@ -71,24 +71,43 @@ def segment_matrices(fields: np.ndarray, dim: int) -> np.ndarray:
     ``[d_in, d_out]``; rows are the station equilibrium contributions (see the module text).
     """
     lay = _LAYOUT[dim]
-    fr, dr = list(lay["force"]), list(lay["disp"])
-    rows_d, rows_f = np.array(dr)[:, None], np.array(fr)[:, None]
-    F_df = fields[..., rows_d, fr]
-    F_dd = fields[..., rows_d, dr]
-    F_ff = fields[..., rows_f, fr]
-    F_fd = fields[..., rows_f, dr]
+    fr, dr = _as_slice(lay["force"]), _as_slice(lay["disp"])
+    F_df, F_dd, F_ff, F_fd = (_block(fields, rows, cols) for rows, cols in ((dr, fr), (dr, dr), (fr, fr), (fr, dr)))
     A_inv = np.linalg.inv(F_df)
     K_oo = -A_inv @ F_dd
     K_oi = A_inv
     K_io = F_fd + F_ff @ K_oo
     K_ii = F_ff @ A_inv
-    d = len(dr)
+    d = dim // 2
     E = np.empty(fields.shape[:-2] + (2 * d, 2 * d))
-    E[..., :d, :d] = -K_ii
-    E[..., :d, d:] = -K_io
+    np.negative(K_ii, out=E[..., :d, :d])
+    np.negative(K_io, out=E[..., :d, d:])
     E[..., d:, :d] = K_oi
     E[..., d:, d:] = K_oo
     return 0.5 * (E + np.swapaxes(E, -1, -2))
+
+
+def _as_slice(rows: tuple[int, ...]) -> slice | list[int]:
+    """``rows`` as a slice when they are evenly spaced (``(3, 2)``: ``3:1:-1``), else as a list."""
+    step = rows[1] - rows[0] if len(rows) > 1 else 1
+    if step and all(b - a == step for a, b in zip(rows, rows[1:])):
+        stop = rows[-1] + step
+        return slice(rows[0], None if stop < 0 else stop, step)
+    return list(rows)
+
+
+def _block(fields: np.ndarray, rows: slice | list[int], cols: slice | list[int]) -> np.ndarray:
+    """``fields[..., rows, cols]`` as a C-contiguous copy (the layout fancy indexing gives: LAPACK and the
+    matrix products see the same operands, so the results are the same to the last bit)."""
+    if isinstance(rows, slice) and isinstance(cols, slice):
+        return np.ascontiguousarray(fields[..., rows, cols])
+    return fields[..., np.array(rows)[:, None] if isinstance(rows, list) else rows, cols]
+
+
+#: no off-diagonal station entries: (rows, cols, values), empty and read-only
+_NO_ENTRIES = (np.zeros(0, dtype=int), np.zeros(0, dtype=int), np.zeros(0))
+for _arr in _NO_ENTRIES:
+    _arr.setflags(write=False)
 
 
 @dataclass(frozen=True, eq=False)
@@ -162,13 +181,12 @@ class LumpedSystem:
         entries as (rows, cols, values), both triangles (fixed unknowns dropped)."""
         d = self.per_station
         idx = self.station_dofs
-        on = idx >= 0
-        diag = np.zeros(self.n)
-        diagonal = blocks[:, np.arange(d), np.arange(d)]
-        diag[idx[on]] = diagonal[on]
+        diagonal = blocks.reshape(-1, d * d)[:, ::d + 1]  # (n_st, d)
+        diag = diagonal.reshape(-1)[self.free]  # unknown i is the station displacement free[i]
         diag.setflags(write=False)
         if np.count_nonzero(blocks) == np.count_nonzero(diagonal):  # no off-diagonal entry (no rotary inertia)
-            return diag, (np.zeros(0, dtype=idx.dtype), np.zeros(0, dtype=idx.dtype), np.zeros(0))
+            return diag, _NO_ENTRIES
+        on = idx >= 0
         keep = blocks != 0
         keep[:, np.arange(d), np.arange(d)] = False  # a station's unknowns are distinct: off-diagonal entries
         keep &= on[:, :, None] & on[:, None, :]
@@ -199,10 +217,12 @@ class LumpedSystem:
         """True when M is diagonal (no rotary inertia coupling two unknowns of a station)."""
         return self._mass[1][0].size == 0
 
-    @property
+    @cached_property
     def station_diagonal(self) -> np.ndarray:
         """The scaled station stiffness's diagonal (n,) at this speed."""
-        return self.omega2 * self._station[0]
+        diag = self.omega2 * self._station[0]
+        diag.setflags(write=False)
+        return diag
 
     def _dense_blocks(self, offdiag: tuple, diag: np.ndarray, factor: float = 1.0) -> np.ndarray:
         A = np.diag(diag)
@@ -213,18 +233,30 @@ class LumpedSystem:
     @cached_property
     def K_scaled(self) -> np.ndarray:
         """Dense scaled stiffness (n, n), station stiffness and root springs included."""
-        K = np.zeros((self.n + 1, self.n + 1))  # the extra last row/column collects the fixed unknowns
-        idx = np.where(self.element_dofs < 0, self.n, self.element_dofs)
-        rows, cols = idx[:, :, None], idx[:, None, :]
-        # adjacent segments share a station: the even segments, then the odd ones, each touch every entry
-        # at most once (the fixed unknowns' collector excepted, which is dropped), so no unbuffered add
-        for part in (slice(0, None, 2), slice(1, None, 2)):
-            K[rows[part], cols[part]] += self.elements[part]
-        K = K[:-1, :-1]
-        on = np.arange(self.n)
-        K[on, on] += self.spring + self.station_diagonal
+        d = self.per_station
+        N = self.station_dofs.size  # every station displacement, the fixed ones too
+        full = np.zeros((N, N))
+        # segment j couples stations j and j + 1: rows and columns d j to d j + 2d of `full`. Adjacent
+        # segments share a station: the even segments, then the odd ones, are each a set of disjoint
+        # blocks on the diagonal, added as one strided view; every entry gets at most one term of each
+        step = full.strides[0] + full.strides[1]  # one station displacement down the diagonal
+        for first in (0, 1):
+            part = self.elements[first::2]
+            if part.shape[0]:
+                blocks = np.ndarray(part.shape, buffer=full, offset=first * d * step,
+                                    strides=(2 * d * step,) + full.strides)
+                blocks += part
+        f0 = int(self.free[0])
+        if self.free.size == N - f0:  # the unknowns are every displacement from f0 on (the root's fixed before)
+            K = full[f0:, f0:]
+            diagonal = full.reshape(-1)[f0 * (N + 1)::N + 1]
+        else:
+            K = full[np.ix_(self.free, self.free)]
+            diagonal = K.reshape(-1)[::self.n + 1]
+        diagonal += self.spring + self.station_diagonal
         r, c, v = self._station[1]  # off-diagonal station entries, each (r, c) once
-        K[r, c] += self.omega2 * v
+        if v.size:
+            K[r, c] += self.omega2 * v
         K.setflags(write=False)
         return K
 
@@ -387,28 +419,17 @@ def lumped_system(blade: Blade, analysed: Blade, rpm: float, axis: str, pitch: f
     segments' field matrices turned into segment stiffnesses, its root's free unknowns and springs,
     and the station blocks (scaled, root first) ``mass_blocks`` and ``centrifugal`` (per Omega^2)."""
     dim = chain.dim
-    d = dim // 2
-    n_st = analysed.n_stations
     elements = segment_matrices(chain.fields[::-1], dim)  # root-first segments: [station j, station j+1]
-    glob = np.full(n_st * d, -1)
     root_free = sorted(chain.root_free)
-    free = np.concatenate([np.array(root_free, dtype=int), np.arange(d, n_st * d)])
-    glob[free] = np.arange(free.size)
-    seg = np.arange(n_st - 1)
-    element_dofs = glob[(seg[:, None] * d + np.arange(2 * d)[None, :])]
-    station, local = np.divmod(free, d)
+    free, element_dofs, station_dofs, disp_rows, dofs = _numbering(analysed.n_stations, dim, tuple(root_free), names)
     spring = np.zeros(free.size)
     for k, q in zip(chain.root_stiffness, chain.root_free):
         spring[root_free.index(q)] = k
-    lay = _LAYOUT[dim]
-    dof_scale = chain.scale[list(lay["disp"])][local]
+    dof_scale = chain.scale[disp_rows]
     force_scale = float(chain.scale[0] * chain.scale[3])
-    dofs = tuple(zip(station.tolist(), [names[q] for q in local.tolist()]))
     tension_scaled = chain.tension[::-1] * chain.scale[0]
-    length_scaled = np.diff(analysed.radius) * chain.scale[3]
-    station_dofs = glob.reshape(n_st, d)
-    for arr in (elements, element_dofs, mass_blocks, centrifugal, station_dofs, spring, dof_scale, free,
-                tension_scaled, length_scaled):
+    length_scaled = analysed.segment_lengths * chain.scale[3]
+    for arr in (elements, mass_blocks, centrifugal, spring, dof_scale, tension_scaled, length_scaled):
         arr.setflags(write=False)
     return LumpedSystem(blade=blade, analysed=analysed, rpm=float(rpm), axis=axis, pitch=float(pitch), dofs=dofs,
                         elements=elements, element_dofs=element_dofs, mass_blocks=mass_blocks,
@@ -416,6 +437,31 @@ def lumped_system(blade: Blade, analysed: Blade, rpm: float, axis: str, pitch: f
                         spring=spring,
                         tension_scaled=tension_scaled, length_scaled=length_scaled,
                         dof_scale=dof_scale, force_scale=force_scale, chain=chain, free=free)
+
+
+@lru_cache(maxsize=64)
+def _numbering(n_st: int, dim: int, root_free: tuple[int, ...], names: tuple[str, ...]) -> tuple:
+    """The unknowns of a lumped system of ``n_st`` stations with state size ``dim`` whose root leaves the
+    station displacements ``root_free`` free (every other station's are all unknowns), read-only:
+
+    ``free`` (n,) each unknown's index among all stations' ``d = dim / 2`` displacements, root first;
+    ``element_dofs`` (n_st - 1, 2d) the unknown of each segment row, -1 where the root fixes it;
+    ``station_dofs`` (n_st, d) the unknown of each station displacement, or -1; ``disp_rows`` (n,)
+    each unknown's row in the transfer state (to scale it); ``dofs`` the (station, name) labels.
+    """
+    d = dim // 2
+    glob = np.full(n_st * d, -1)
+    free = np.concatenate([np.array(root_free, dtype=int), np.arange(d, n_st * d)])
+    glob[free] = np.arange(free.size)
+    seg = np.arange(n_st - 1)
+    element_dofs = glob[(seg[:, None] * d + np.arange(2 * d)[None, :])]
+    station, local = np.divmod(free, d)
+    disp_rows = np.array(_LAYOUT[dim]["disp"])[local]
+    dofs = tuple(zip(station.tolist(), [names[q] for q in local.tolist()]))
+    station_dofs = glob.reshape(n_st, d)
+    for arr in (free, element_dofs, station_dofs, disp_rows):
+        arr.setflags(write=False)
+    return free, element_dofs, station_dofs, disp_rows, dofs
 
 
 def _station_blocks(analysed: Blade, chain: Chain, axis: str) -> tuple[np.ndarray, np.ndarray]:
@@ -431,8 +477,9 @@ def _station_blocks(analysed: Blade, chain: Chain, axis: str) -> tuple[np.ndarra
     K = np.zeros((n_st, d, d))
     for q in range(d // 2):  # the deflection of each direction: Z (0), X (2)
         M[:, 2 * q, 2 * q] = mass
-    inplane = {"flatwise": [], "edgewise": [0], "coupled": [2]}[axis]
-    K[:, inplane, inplane] = -mass[:, None]
+    inplane = {"flatwise": None, "edgewise": 0, "coupled": 2}[axis]  # the in-plane deflection
+    if inplane is not None:
+        K[:, inplane, inplane] = -mass
     if chain.rotary is not None:
         slopes = np.arange(1, d, 2)
         M[:, slopes[:, None], slopes[None, :]] = chain.rotary[::-1]
