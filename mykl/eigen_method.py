@@ -20,6 +20,7 @@ from .eigen_solve import Unresolved, eigenpairs
 from .errors import InputError
 from .options import SolverOptions
 from .results import ModalResult
+from .shapes import shapes_from_states
 from .transfer import _LAYOUT, build
 
 
@@ -37,12 +38,12 @@ def states(system: LumpedSystem, x: np.ndarray, w2: np.ndarray, elements: np.nda
 
     The segment end forces are the segment stiffness times the end displacements,
     ``[-f_in, f_out] = E [d_in, d_out]`` (`mykl.eigen.segment_matrices`), for every segment and
-    mode at once, stations last so that each NumPy call runs along them (the returned array is a
-    transposed view: each component of a mode is contiguous along the stations). The sums over a
-    segment's end displacements run in their order (`_sum_over_columns`), as the former
-    `numpy.einsum` product formed them for two modes or more (bit for bit); for a single mode
-    that product summed in a vectorised order of its own, so its shears and moments differ at
-    their rounding level (a few 1e-12 of the largest shear at 66 segments).
+    mode in one `numpy.einsum` over arrays with the stations last, so that each NumPy call runs
+    along them (the returned array is a transposed view: each component of a mode is contiguous
+    along the stations). The sums run over a segment's end displacements in their order, as the
+    former einsum over (segment, row, column) formed them for two modes or more (bit for bit);
+    for a single mode that one summed in a vectorised order of its own, so the shears and moments
+    of a one-mode solve moved at their rounding level (3e-12 of the largest shear at 66 segments).
     """
     D = system.chain.dim
     d = D // 2
@@ -61,29 +62,18 @@ def states(system: LumpedSystem, x: np.ndarray, w2: np.ndarray, elements: np.nda
     disp = np.ascontiguousarray(full.reshape(lead + (n_st, d, k)).transpose(*range(a), a + 1, a + 2, a))
     both = np.concatenate([disp[..., :-1], disp[..., 1:]], axis=-3)  # (..., col, k, n_seg): [d_in, d_out]
     Et = np.ascontiguousarray(E.transpose(*range(a), a + 2, a + 1, a))  # (..., col, row, n_seg)
-    forces = _sum_over_columns(Et[..., None, :, :] * both[..., None, :])  # (..., k, 2d, n_seg): [-f_in, f_out]
     st = np.empty(lead + (k, D, n_st))  # rows [f, d] of each mode at each station
-    st[..., :d, 1:] = forces[..., d:, :]  # f_out of the segment inboard of each station
-    st[..., :d, 0] = -forces[..., :d, 0]  # the root: f_in of the root segment
+    # f_out of the segment inboard of each station (rows d: of E), and the root's f_in (rows :d of its segment)
+    np.einsum("...jie,...jke->...kie", Et[..., d:, :], both, out=st[..., :d, 1:])
+    st[..., :d, 0] = -np.einsum("...ji,...jk->...ki", Et[..., :d, 0], both[..., 0])
     st[..., d:, :] = disp.transpose(*range(a), a + 1, a, a + 2)
     if free.size and free[0] < d and (system.mass_blocks[0].any() or system.centrifugal[0].any()):
         # a root station that moves: f_0 = f_in + (omega^2 M_0 - K_0) d_0 (Z = 0: a free slope turns its inertia)
         Om2 = np.asarray(system.omega2 if omega2 is None else omega2, dtype=float)[..., None, None, None]
-        load = w2[..., None, None, :] * system.mass_blocks[0][..., None] - Om2 * system.centrifugal[0][..., None]
-        load = load.transpose(*range(a), a + 1, a + 2, a)  # (..., j, k, i)
-        st[..., :d, :1] += _sum_over_columns(load[..., None] * disp[..., :, :, None, :1])
+        load = w2[..., :, None, None] * system.mass_blocks[0] - Om2 * system.centrifugal[0]  # (..., k, d, d)
+        st[..., :d, 0] += np.einsum("...kij,...jk->...ki", load, full[..., :d, :])
     out = st[..., _slots(D), :] / system.chain.scale[:, None]
     return out.transpose(*range(a), a, a + 2, a + 1)
-
-
-def _sum_over_columns(products: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
-    """``products`` (..., j, k, i, n) summed over j, one term after the other in the order of j: each
-    (i, n) a matrix product's sum over its columns j as `numpy.einsum` forms it (bit for bit), at a
-    fraction of its cost for tiny matrices."""
-    out = np.add(products[..., 0, :, :, :], products[..., 1, :, :, :], out=out)
-    for j in range(2, products.shape[-4]):
-        out += products[..., j, :, :, :]
-    return out
 
 
 @functools.cache
@@ -127,7 +117,6 @@ def solve_problem(pb) -> ModalResult:
 
 def _solve_system(system: LumpedSystem, modes: int | None, omega_range: tuple[float, float] | None,
                   options: SolverOptions) -> ModalResult:
-    from .shapes import shapes_from_states
     from .solver import _check_available
 
     if omega_range is None:

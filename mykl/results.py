@@ -23,7 +23,8 @@ if TYPE_CHECKING:  # pragma: no cover
 def _freeze(obj: Any, name: str) -> None:
     """Make the array attribute ``name`` of a frozen result a read-only C-contiguous copy (nothing the
     caller holds can change it)."""
-    arr = np.array(getattr(obj, name), copy=True, order="C")
+    value = getattr(obj, name)
+    arr = value.copy(order="C") if type(value) is np.ndarray else np.array(value, copy=True, order="C")
     arr.setflags(write=False)
     object.__setattr__(obj, name, arr)
 

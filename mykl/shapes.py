@@ -52,7 +52,7 @@ def shapes_from_states(states: np.ndarray, blade: Blade, w2: np.ndarray,
     else:
         z, xx = states[:, -1, 3], states[:, -1, 7]
         tip = np.where(np.abs(z) >= np.abs(xx), z, xx)
-    if not tip.all():
+    if 0.0 in tip.tolist():  # a mode without tip deflection keeps its scale
         tip = np.where(tip == 0, 1.0, tip)
     # per unit tip deflection, each station's [S, M, theta, Z] of each direction (flatwise, edgewise)
     q = (states / tip[:, None, None]).reshape(*states.shape[:2], D // 4, 4)
