@@ -113,3 +113,41 @@ def test_phi_functions_of_an_array_are_those_of_its_entries():
 def test_numeric_field_rejects_unknown_kind():
     with pytest.raises(ValueError, match="kind"):
         d.numeric_field("nope")
+
+
+def _full_series(e, k):
+    """`phi_c2` (k = 1) or `phi_s3` (k = 2) below e = 1 as the plain 12-term sum."""
+    term = np.full_like(e, 0.5 if k == 1 else 1.0 / 6.0)
+    acc = term.copy()
+    for j in range(1, 12):
+        term *= e
+        term /= (2 * j + k) * (2 * j + k + 1)
+        acc += term
+    return acc
+
+
+def test_series_leave_out_only_terms_that_cannot_change_the_sum():
+    """The series stop where the remaining terms fall below half a unit in the last place: bit for bit
+    the full 12 terms, at every magnitude of e below 1."""
+    rng = np.random.default_rng(3)
+    for exponent in range(-17, 1):
+        e = np.concatenate([[0.0], rng.uniform(0.0, 1.0, 50) * min(10.0**exponent, 0.999)])
+        c2, s3 = d.phi_pair(e)
+        assert np.array_equal(c2, _full_series(e, 1)) and np.array_equal(s3, _full_series(e, 2))
+        assert np.array_equal(d.phi_c2(e), c2) and np.array_equal(d.phi_s3(e), s3)
+
+
+@pytest.mark.parametrize("kind", ["exact", "thesis", "rotation"])
+def test_shared_subexpressions_change_no_bit(kind):
+    """The matrices evaluated with their repeated subexpressions once equal each entry lambdified alone."""
+    rng = np.random.default_rng(5)
+    if kind == "rotation":
+        matrix, args, values = d.rotation(), (d.beta,), [rng.uniform(-1.0, 1.0, 40)]
+    else:
+        matrix = d.exact_field_matrix() if kind == "exact" else d.thesis_field_matrix()
+        args = (d.T, d.l, d.EI, d.c2, d.s3) if kind == "exact" else (d.T, d.l, d.EI)
+        values = [rng.uniform(0.0, 1e5, 40), rng.uniform(0.01, 10.0, 40), 10.0 ** rng.uniform(2, 9, 40),
+                  rng.uniform(0.5, 0.6, 40), rng.uniform(0.16, 0.17, 40)][:len(args)]
+    alone = [np.broadcast_to(sp.lambdify(args, e, modules="numpy")(*values), (40,)) for e in matrix]
+    expected = np.stack(alone, axis=-1).reshape((40,) + matrix.shape)
+    assert np.array_equal(d._lambdify_matrix(matrix, args)(*values), expected)
