@@ -216,23 +216,29 @@ def _terms_needed(e_max: float, k: int) -> int:
     return 12
 
 
-def _series(e: np.ndarray, k: int | tuple[int, ...]) -> np.ndarray:
+def _series(e: np.ndarray, k: int | tuple[int, ...], top: float | None = None) -> np.ndarray:
     """The Taylor series ``sum_j e^j / (2j + k + 1)!`` of `phi_c2` (``k = 1``: 1/2 + e/24 + ...) and of
     `phi_s3` (``k = 2``: 1/6 + e/120 + ...), 12 terms (error < 1e-17 at e = 1), for ``|e| < 1``.
 
-    ``k`` may be a tuple: one series per entry, stacked on a new first axis (``e`` broadcast). The
-    terms that cannot change the rounded sum (`_terms_needed`) are left out: the result is the same to
-    the last bit as the full 12 terms'.
+    ``k`` may be a tuple: one series per entry, stacked on a new first axis (``e`` broadcast); ``top``
+    is ``max |e|`` if known. The terms that cannot change the rounded sum (`_terms_needed`) are left
+    out: the result is the same to the last bit as the full 12 terms' (summed from the first term on).
     """
     ks = (k,) if isinstance(k, int) else k
     table = _series_table(ks, e.ndim)
-    term = table[0] * np.ones_like(e)
-    acc = term.copy()
-    needed = _terms_needed(float(np.abs(e).max()), min(ks)) if e.size else 1
-    for j in range(1, needed):  # term_j = term_{j-1} e / ((2j + k)(2j + k + 1))
-        term *= e
-        term /= table[j]
-        acc += term
+    if top is None:
+        top = float(np.abs(e).max()) if e.size else 0.0
+    needed = _terms_needed(top, min(ks))
+    if needed == 1:
+        acc = table[0] * np.ones_like(e)
+    else:
+        term = table[0] * e  # term_j = term_{j-1} e / ((2j + k)(2j + k + 1))
+        term /= table[1]
+        acc = term + table[0]
+        for j in range(2, needed):
+            term *= e
+            term /= table[j]
+            acc += term
     return acc[0] if isinstance(k, int) else acc
 
 
@@ -280,9 +286,10 @@ def phi_s3(e: np.ndarray) -> np.ndarray:
 def phi_pair(e: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``(phi_c2(e), phi_s3(e))``, the same values, the two series summed together (one pass)."""
     e = np.asarray(e, dtype=float)
-    if not (e < 1.0).all():
+    top = float(np.abs(e).max()) if e.size else 0.0
+    if not top < 1.0:  # a segment near a boundary layer (or a NaN): each function its own way
         return phi_c2(e), phi_s3(e)
-    c2, s3 = _series(e, (1, 2))
+    c2, s3 = _series(e, (1, 2), top)
     return c2, s3
 
 
@@ -294,7 +301,7 @@ def _lambdify_matrix(matrix: sp.Matrix, args: tuple) -> Callable[..., np.ndarray
     once (`_shared`): the same operations on the same operands, so the same values to the last bit.
     """
     nonzero = [k for k, e in enumerate(matrix) if e != 0]
-    entries = _shared(sp.lambdify(args, tuple(matrix[k] for k in nonzero), modules="numpy"))
+    fill = _shared(sp.lambdify(args, tuple(matrix[k] for k in nonzero), modules="numpy"), nonzero)
     shape = matrix.shape
 
     def f(*values):
@@ -302,26 +309,28 @@ def _lambdify_matrix(matrix: sp.Matrix, args: tuple) -> Callable[..., np.ndarray
         shapes = {v.shape for v in values}
         bshape = shapes.pop() if len(shapes) == 1 else np.broadcast_shapes(*shapes)
         out = np.zeros(bshape + (len(matrix),))
-        for k, value in zip(nonzero, entries(*values)):
-            out[..., k] = value
+        fill(*values, out)
         return out.reshape(bshape + shape)
 
     return f
 
 
-def _shared(generated: Callable[..., tuple]) -> Callable[..., tuple]:
-    """``generated`` (a lambdified function returning a tuple of expressions) with every repeated
-    subexpression computed once.
+#: the NumPy functions of Python's arithmetic operators (elementwise, rounded as the operators round)
+_UFUNCS = {ast.Add: "add", ast.Sub: "subtract", ast.Mult: "multiply", ast.Div: "true_divide", ast.USub: "negative"}
 
-    Its source is parsed and each operation (arithmetic, call) becomes one assignment, keyed by its
-    text with its operands already named: identical text, identical operands, one evaluation. The
-    order and grouping of the operations inside each expression are those printed.
+
+def _shared(generated: Callable[..., tuple], slots: list[int]) -> Callable[..., None]:
+    """A function ``fill(*args, out)`` writing the tuple that ``generated`` (a lambdified function)
+    returns into ``out[..., slots]``, every repeated subexpression computed once.
+
+    Its source is parsed and each operation (arithmetic, call) becomes one step, keyed by its text with
+    its operands already named: identical text, identical operands, one evaluation. The order and
+    grouping of the operations inside each expression are those printed. An entry's last operation,
+    when it is arithmetic used by no other entry, writes its result into ``out`` directly.
     """
-    tree = ast.parse(inspect.getsource(generated))
-    func = tree.body[0]
-    ret = func.body[-1]
+    func = ast.parse(inspect.getsource(generated)).body[0]
     names: dict[str, str] = {}
-    body: list[ast.stmt] = []
+    steps: dict[str, ast.expr] = {}
 
     class Name(ast.NodeTransformer):
         def generic_visit(self, node):
@@ -331,15 +340,26 @@ def _shared(generated: Callable[..., tuple]) -> Callable[..., tuple]:
             key = ast.dump(node)
             if key not in names:
                 names[key] = f"_t{len(names)}"
-                body.append(ast.Assign(targets=[ast.Name(names[key], ast.Store())], value=node))
+                steps[names[key]] = node
             return ast.Name(names[key], ast.Load())
 
-    ret.value = Name().visit(ret.value)
-    func.body = body + [ret]
-    func.name = "_shared"
+    entries = [Name().visit(e) for e in func.body[-1].value.elts]
+    used = [n.id for node in [*steps.values(), *entries] for n in ast.walk(node) if isinstance(n, ast.Name)]
+    direct = {e.id: k for e, k in zip(entries, slots) if isinstance(e, ast.Name) and e.id in steps
+              and used.count(e.id) == 1 and type(getattr(steps[e.id], "op", None)) in _UFUNCS}
+    lines = [f"def fill({', '.join(a.arg for a in func.args.args)}, _out):"]
+    for name, node in steps.items():
+        if name in direct:
+            operands = [node.operand] if isinstance(node, ast.UnaryOp) else [node.left, node.right]
+            lines.append(f"    _np.{_UFUNCS[type(node.op)]}({', '.join(map(ast.unparse, operands))}, "
+                         f"out=_out[..., {direct[name]}])")
+        else:
+            lines.append(f"    {name} = {ast.unparse(node)}")
+    lines += [f"    _out[..., {k}] = {ast.unparse(e)}" for e, k in zip(entries, slots)
+              if not (isinstance(e, ast.Name) and e.id in direct)]
     namespace: dict = {}
-    exec(compile(ast.fix_missing_locations(tree), "<mykl.derivation>", "exec"), generated.__globals__, namespace)
-    return namespace["_shared"]
+    exec(compile("\n".join(lines), "<mykl.derivation>", "exec"), {**generated.__globals__, "_np": np}, namespace)
+    return namespace["fill"]
 
 
 @cache

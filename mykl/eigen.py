@@ -47,7 +47,7 @@ slopes); frequencies in rad/s.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cached_property, lru_cache
+from functools import cache, cached_property, lru_cache
 
 import numpy as np
 
@@ -70,8 +70,7 @@ def segment_matrices(fields: np.ndarray, dim: int) -> np.ndarray:
     end. Returns (..., 2d, 2d) with d = D/2 displacement unknowns per end, ordered
     ``[d_in, d_out]``; rows are the station equilibrium contributions (see the module text).
     """
-    lay = _LAYOUT[dim]
-    fr, dr = _as_slice(lay["force"]), _as_slice(lay["disp"])
+    fr, dr = _force_disp(dim)
     F_df, F_dd, F_ff, F_fd = (_block(fields, rows, cols) for rows, cols in ((dr, fr), (dr, dr), (fr, fr), (fr, dr)))
     A_inv = np.linalg.inv(F_df)
     K_oo = -A_inv @ F_dd
@@ -84,7 +83,15 @@ def segment_matrices(fields: np.ndarray, dim: int) -> np.ndarray:
     np.negative(K_io, out=E[..., :d, d:])
     E[..., d:, :d] = K_oi
     E[..., d:, d:] = K_oo
-    return 0.5 * (E + np.swapaxes(E, -1, -2))
+    E += np.swapaxes(E, -1, -2)  # NumPy buffers the overlapping operands: (E + E^T) / 2, symmetric exactly
+    E *= 0.5
+    return E
+
+
+@cache
+def _force_disp(dim: int) -> tuple[slice | list[int], slice | list[int]]:
+    """The force and displacement rows of the state of size ``dim``, as slices where they can be."""
+    return _as_slice(_LAYOUT[dim]["force"]), _as_slice(_LAYOUT[dim]["disp"])
 
 
 def _as_slice(rows: tuple[int, ...]) -> slice | list[int]:
