@@ -33,9 +33,10 @@ station, in degrees (used by the coupled analysis: a segment uses the mean of it
 end angles, i.e. the angle at its midpoint for a linear twist).
 
 Units are those of `mykl.units` ("ips": in, lbf s^2/in, lbf in^2; "si": m, kg, N m^2).
-Accepted ranges of every field are those of `mykl.checks.LIMITS`; files are read and written by
-`mykl.files` (its names `load`, `loads`, `dumps`, `parse`, `bundled`, `h3`, `h3r`, `resolve`,
-`BUNDLED` are also importable from here).
+Accepted ranges of every field are those of `mykl.checks.LIMITS`, checked once when a blade is made
+(`mykl.blade_checks`; a blade is immutable, so nothing downstream checks its fields again); files are
+read and written by `mykl.files` (its names `load`, `loads`, `dumps`, `parse`, `bundled`, `h3`, `h3r`,
+`resolve`, `BUNDLED` are also importable from here).
 """
 
 from __future__ import annotations
