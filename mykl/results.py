@@ -118,6 +118,12 @@ class ModalResult:
         return ez / (ez + ex)
 
     @property
+    def torsion_fraction(self) -> np.ndarray:
+        """Share of each mode's kinetic energy in torsion, 0..1: 0 for a bending analysis (no twist
+        degree of freedom; the flap-lag-torsion and torsion results give theirs)."""
+        return np.zeros(self.n_modes)
+
+    @property
     def character(self) -> list[str]:
         """Dominant character of each mode: "flap" or "lag" (by `flap_fraction`)."""
         return ["flap" if f >= 0.5 else "lag" for f in self.flap_fraction]

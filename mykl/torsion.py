@@ -173,6 +173,10 @@ class TorsionResult(StationShapesResult):
         return np.zeros(self.n_modes)
 
     @property
+    def torsion_fraction(self) -> np.ndarray:
+        return np.ones(self.n_modes)
+
+    @property
     def character(self) -> list[str]:
         return ["torsion"] * self.n_modes
 

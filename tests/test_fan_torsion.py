@@ -232,3 +232,56 @@ def test_margins_rank_torsion_by_the_pitch_link_harmonics():
     for row in table.rows:
         assert row["hub_n"] == nearest_reaching(row["per_rev"], 4, "edgewise")
     assert "torsion (pitch-link)" in " ".join(table.notes)
+
+
+OLD_COLUMNS = ("rpm", "family", "mode", "omega_rad_s", "cpm", "hz", "per_rev", "flap_fraction")
+
+
+def test_table_of_a_decoupled_flap_lag_torsion_fan_has_pure_torsion_rows_at_the_closed_form():
+    """No cg offset, no twist: torsion decouples exactly, so the table's torsion share is 1 on the torsion
+    rows (whose frequencies are the closed form of the lumped torsion chain) and 0 on the bending rows;
+    its character column is `FanResult.character`."""
+    rpm = np.linspace(0.0, 300.0, 4)
+    fr = mykl.fan(bar(), rpm, axis="coupled", modes=5)
+    table = fr.table()
+    assert fr.has_torsion and table.columns == (*OLD_COLUMNS, "torsion_fraction", "character")
+    rows = table.rows
+    assert [r["character"] for r in rows] == list(fr.character.ravel())
+    np.testing.assert_array_equal([r["torsion_fraction"] for r in rows], fr.torsion_fraction.ravel())
+    torsion = [r for r in rows if r["character"] == "torsion"]
+    assert len(torsion) == rpm.size  # one torsion curve among the five lowest modes
+    for r in torsion:
+        assert r["torsion_fraction"] == pytest.approx(1.0, abs=1e-12)
+        assert r["omega_rad_s"] == pytest.approx(chain_torsion(1, 10, r["rpm"]), rel=1e-9)
+    assert max(r["torsion_fraction"] for r in rows if r["character"] != "torsion") < 1e-12
+
+
+def test_table_of_a_coupled_flap_lag_torsion_fan_gives_each_modes_energy_share():
+    """With a cg offset the modes mix: each row's torsion share is its mode's share of the kinetic energy
+    (`FLTResult.shapes.energy`), the three shares sum to 1, and the character is the largest share."""
+    fr = mykl.fan(bar(cg_offset=0.02), np.linspace(0.0, 300.0, 7), axis="coupled", modes=5)
+    torsion = fr.torsion_fraction
+    assert 0.05 < torsion.max() < 1.0 and np.any((torsion > 0.05) & (torsion < 0.95))  # mixed modes
+    for c in range(fr.n_curves):
+        for i in range(fr.rpm.size):
+            res = fr.results["coupled"][i]
+            energy = res.shapes.energy[fr.perm[c, i]]
+            assert torsion[c, i] == energy[2] and fr.flap_fraction[c, i] == energy[0]
+            assert energy.sum() == pytest.approx(1.0, rel=1e-12)
+            assert fr.character[c, i] == ("flap", "lag", "torsion")[int(np.argmax(energy))]
+    rows = fr.table().rows
+    assert [r["torsion_fraction"] for r in rows] == torsion.ravel().tolist()
+
+
+def test_table_of_the_all_axis_marks_the_torsion_family_and_bending_fans_keep_their_columns():
+    fr = mykl.fan(bar(), np.linspace(0.0, 200.0, 3), axis="all", modes=2)
+    rows = fr.table().rows
+    for r in rows:
+        assert r["torsion_fraction"] == (1.0 if r["family"] == "torsion" else 0.0)
+        assert (r["character"] == "torsion") == (r["family"] == "torsion")
+    for axis in ("flatwise", "edgewise", "both"):
+        bending = mykl.fan(bar(), np.linspace(0.0, 200.0, 3), axis=axis, modes=2)
+        assert not bending.has_torsion and bending.table().columns == OLD_COLUMNS
+        np.testing.assert_array_equal(bending.torsion_fraction, 0.0)
+    flap_lag = mykl.fan("h3", np.linspace(0.0, 200.0, 3), axis="coupled", modes=3)
+    assert not flap_lag.has_torsion and flap_lag.table().columns == OLD_COLUMNS

@@ -23,6 +23,7 @@ from ..checks import (
     rpm_to_rad_s,
 )
 from ..errors import InputError, shown
+from ..flt import needs_torsion
 from ..results import ModalResult
 from ..solver import solve
 from ..tables import Table
@@ -37,7 +38,8 @@ class FanResult:
     is mode ``index[c]`` (1-based, numbered by frequency at the first speed) of family
     ``family[c]`` ("flatwise", "edgewise", "coupled" or "torsion"), followed by shape continuity.
     ``flap_fraction`` (curves, speeds): share of the kinetic energy in flatwise motion
-    (1 flatwise, 0 edgewise and torsion, in between for coupled modes); `character`: the
+    (1 flatwise, 0 edgewise and torsion, in between for coupled modes); `torsion_fraction`: its share in
+    torsion (a fan whose modes can twist, `has_torsion`); `character`: the
     dominant motion ("flap", "lag" or "torsion") of each curve at each speed. ``results[family][i]`` is the
     full `ModalResult` at speed ``rpm[i]`` (its modes in ascending order; ``perm[c, i]``
     is curve c's position in it). ``mac_min[family][i]``: the smallest MAC of the step
@@ -119,6 +121,12 @@ class FanResult:
                 out[c, i] = bool(np.any(np.abs(others - w[j]) <= 1e-9 * max(abs(w[j]), 1e-12 * (1 + abs(w).max()))))
         return out
 
+    def _per_curve(self, quantity: str) -> np.ndarray:
+        """(curves, speeds): the per-mode ``quantity`` of each result (a `ModalResult` property), curve by curve."""
+        return np.array([[getattr(self.results[self.family[c]][i], quantity)[self.perm[c, i]]
+                          for i in range(self.rpm.size)] for c in range(self.n_curves)],
+                        dtype=object if quantity == "character" else float).reshape(self.n_curves, self.rpm.size)
+
     @property
     def character(self) -> np.ndarray:
         """(curves, speeds): each curve's dominant motion at each speed, "flap", "lag" or "torsion".
@@ -126,8 +134,19 @@ class FanResult:
         The `ModalResult.character` of its mode (coupled flap-lag: by `flap_fraction`; flap-lag-torsion:
         the largest kinetic-energy share of flap, lag and torsion).
         """
-        return np.array([[self.results[self.family[c]][i].character[self.perm[c, i]] for i in range(self.rpm.size)]
-                         for c in range(self.n_curves)], dtype=object).reshape(self.n_curves, self.rpm.size)
+        return self._per_curve("character")
+
+    @property
+    def torsion_fraction(self) -> np.ndarray:
+        """(curves, speeds): each curve's share of the kinetic energy in torsion, 0..1 (the
+        flap-lag-torsion modes' `mykl.flt.FLTResult.torsion_fraction`; 1 for the torsion family, 0 for
+        bending analyses, which have no twist degree of freedom)."""
+        return self._per_curve("torsion_fraction")
+
+    @property
+    def has_torsion(self) -> bool:
+        """True when the fan's modes can twist: a torsion family or flap-lag-torsion coupled modes."""
+        return any(needs_torsion(self.blade, fam) for fam in set(self.family))
 
     @property
     def labels(self) -> list[str]:
@@ -176,20 +195,30 @@ class FanResult:
         -------
         Table
             Columns ``rpm`` (RPM), ``family``, ``mode`` (1-based), ``omega_rad_s`` (rad/s), ``cpm``,
-            ``hz``, ``per_rev`` (``omega / Omega``) and ``flap_fraction`` (dimensionless, 1 = all flap).
+            ``hz``, ``per_rev`` (``omega / Omega``) and ``flap_fraction`` (dimensionless, 1 = all flap);
+            a fan whose modes can twist (`has_torsion`: the torsion family, flap-lag-torsion) adds
+            ``torsion_fraction`` (dimensionless, 1 = all torsion) and ``character`` ("flap", "lag" or
+            "torsion", as `character`).
         """
-        rows = []
+        cols = ["rpm", "family", "mode", "omega_rad_s", "cpm", "hz", "per_rev", "flap_fraction"]
         pr = self.per_rev
+        twist = self.has_torsion
+        if twist:
+            cols += ["torsion_fraction", "character"]
+            torsion, character = self.torsion_fraction, self.character
+        rows = []
         for c in range(self.n_curves):
             for i, r in enumerate(self.rpm):
-                rows.append({"rpm": float(r), "family": self.family[c], "mode": self.index[c],
-                             "omega_rad_s": float(self.omega[c, i]), "cpm": float(self.cpm[c, i]),
-                             "hz": float(self.hz[c, i]), "per_rev": float(pr[c, i]),
-                             "flap_fraction": float(self.flap_fraction[c, i])})
-        return Table(("rpm", "family", "mode", "omega_rad_s", "cpm", "hz", "per_rev", "flap_fraction"), rows,
-                     title=f"{self.blade.name or 'blade'}: fan diagram ({self.axis})",
+                row = {"rpm": float(r), "family": self.family[c], "mode": self.index[c],
+                       "omega_rad_s": float(self.omega[c, i]), "cpm": float(self.cpm[c, i]),
+                       "hz": float(self.hz[c, i]), "per_rev": float(pr[c, i]),
+                       "flap_fraction": float(self.flap_fraction[c, i])}
+                if twist:
+                    row.update(torsion_fraction=float(torsion[c, i]), character=str(character[c, i]))
+                rows.append(row)
+        return Table(tuple(cols), rows, title=f"{self.blade.name or 'blade'}: fan diagram ({self.axis})",
                      formats={"rpm": ".6g", "omega_rad_s": ".8g", "cpm": ".8g", "hz": ".8g", "per_rev": ".6g",
-                              "flap_fraction": ".4f"})
+                              "flap_fraction": ".4f", "torsion_fraction": ".4f"})
 
     def to_csv(self, path: str | Path | None = None) -> str:
         """Write the curves (see `table`) as full-precision CSV.
