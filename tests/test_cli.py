@@ -1,13 +1,18 @@
 """The mykl command line, called in-process and as the installed console script."""
 
+import argparse
 import json
+import re
 import shutil
 import subprocess
+from pathlib import Path
 
 import pytest
 
 import mykl
-from mykl.cli import main
+from mykl.cli import build_parser, main
+
+CLI_PAGE = Path(__file__).resolve().parents[1] / "book" / "cli.md"
 
 
 def test_analyze_h3_thesis_prints_table_and_writes_files(tmp_path, capsys):
@@ -127,3 +132,34 @@ def test_twist_and_pitch_are_refused_alike_for_an_uncoupled_axis(capsys):
     assert "twist: --twist only affects the coupled analysis" in capsys.readouterr().err
     assert main(["analyze", "h3", "--pitch", "5"]) == 2
     assert "pitch: collective pitch only affects the coupled and torsion analyses" in capsys.readouterr().err
+
+
+def _documented_arguments(page: str, command: str) -> dict[str, str]:
+    """The rows of the book's option table of ``mykl COMMAND``: argument name -> the row's text."""
+    section = page.split(f"### `mykl {command}`\n", 1)
+    assert len(section) == 2, f"book/cli.md has no option table for `mykl {command}`"
+    rows = {}
+    for line in re.split(r"\n#{2,3} ", section[1], maxsplit=1)[0].splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if line.startswith("|") and len(cells) == 2 and cells[0].startswith("`"):
+            rows[cells[0].strip("`")] = cells[1]
+    return rows
+
+
+def test_the_book_lists_every_argument_of_every_subcommand_with_its_choices():
+    """book/cli.md's option reference and the parser agree: every subcommand has a table whose rows are
+    exactly its arguments (options and positionals, less --help), and a row of an argument with fixed
+    choices names each of them (so a choice added to the parser, like the fan's torsion axes, is documented)."""
+    page = CLI_PAGE.read_text(encoding="utf-8")
+    parser = build_parser()
+    commands = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction)).choices
+    assert set(commands) == {"analyze", "fan", "student-edition", "app"}
+    for name, sub in commands.items():
+        actions = {(a.option_strings[-1] if a.option_strings else a.dest): a for a in sub._actions
+                   if not isinstance(a, argparse._HelpAction)}
+        rows = _documented_arguments(page, name)
+        assert set(rows) == set(actions), f"mykl {name}: book/cli.md lists {sorted(rows)}, the parser {sorted(actions)}"
+        for arg, action in actions.items():
+            missing = [c for c in action.choices or () if f"`{c}`" not in rows[arg]]
+            assert not missing, f"mykl {name} {arg}: choices {missing} not in book/cli.md"
+    assert "## Fan diagrams" in page and all(f"- `{axis}`" in page for axis in mykl.fans.FAN_AXES)
