@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import os
 import platform
+import re
 import subprocess
 import sys
 import time
@@ -104,6 +105,17 @@ def machine() -> str:
     ])
 
 
+def section_title(title: str, command: str, seconds: float) -> str:
+    """A RESULTS.md section title: the benchmark's docstring title, its command and its run time.
+
+    A title that ends in a parenthesis takes the command and time inside it ("Speeds (ratios, not timed
+    tests; `python benchmarks/b.py`, 23 s)"), not in a second parenthesis after it.
+    """
+    run = f"`{command}`, {seconds:.0f} s"
+    last = re.fullmatch(r"(.* )\(([^()]*)\)", title)
+    return f"{last[1]}({last[2]}; {run})" if last else f"{title} ({run})"
+
+
 def run(script: str, args: list[str]) -> tuple[str, float]:
     """One benchmark in its own process: (its output without its own machine line, seconds)."""
     env = dict(os.environ, MPLBACKEND="Agg")
@@ -140,7 +152,7 @@ def main(argv: list[str] | None = None) -> int:
         total += seconds
         title = (HERE / script).read_text(encoding="utf-8").split('"""')[1].strip().splitlines()[0].rstrip(".")
         command = " ".join(["python", f"benchmarks/{script}", *args])
-        parts.append(f"## {title} (`{command}`, {seconds:.0f} s)\n\n{about}\n\n```\n{out}\n```\n")
+        parts.append(f"## {section_title(title, command, seconds)}\n\n{about}\n\n```\n{out}\n```\n")
     parts.append(f"Total run time: {total:.0f} s.\n")
     text = "\n".join(parts)
     if "--print" in argv:
