@@ -119,8 +119,11 @@ class ModalResult:
 
     @property
     def torsion_fraction(self) -> np.ndarray:
-        """Share of each mode's kinetic energy in torsion, 0..1: 0 for a bending analysis (no twist
-        degree of freedom; the flap-lag-torsion and torsion results give theirs)."""
+        """Share of each mode's kinetic energy in torsion, 0 to 1.
+
+        0 for a bending analysis, which has no twist degree of freedom (the flap-lag-torsion and
+        torsion results give theirs).
+        """
         return np.zeros(self.n_modes)
 
     @property

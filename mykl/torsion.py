@@ -174,6 +174,7 @@ class TorsionResult(StationShapesResult):
 
     @property
     def torsion_fraction(self) -> np.ndarray:
+        """1 for every mode: the uncoupled torsion analysis moves the twist alone."""
         return np.ones(self.n_modes)
 
     @property
