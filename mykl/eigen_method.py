@@ -21,6 +21,7 @@ from .errors import InputError
 from .options import SolverOptions
 from .results import ModalResult
 from .shapes import shapes_from_states
+from .solver import _check_available
 from .transfer import _LAYOUT, build
 
 
@@ -117,8 +118,6 @@ def solve_problem(pb) -> ModalResult:
 
 def _solve_system(system: LumpedSystem, modes: int | None, omega_range: tuple[float, float] | None,
                   options: SolverOptions) -> ModalResult:
-    from .solver import _check_available
-
     if omega_range is None:
         _check_available(system.chain, modes)
         pairs = eigenpairs(system, modes=modes, options=options)
