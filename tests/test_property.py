@@ -139,7 +139,9 @@ def _fem_agrees_or_declares(blade, rpm, axis, k, tm):
             try:
                 f = fem.solve(blade, rpm, axis=axis, modes=k, elements_per_segment=eps).omega
             except mykl.InputError as exc:
-                assert exc.field == "radius" and "ill-conditioned" in str(exc)
+                assert exc.field in ("radius", "elements_per_segment") and "ill-conditioned" in str(exc)
+                if exc.field == "elements_per_segment":  # the subdivision is at fault: the stations themselves resolve
+                    fem.solve(blade, rpm, axis=axis, modes=k, elements_per_segment=1)
                 return "refused"
             model = fem.build(blade, rpm, axis=axis, elements_per_segment=eps)
             model.eig(k)

@@ -103,18 +103,30 @@ def _check_conditioning(model: FEModel) -> None:
 
 def _eig(model: FEModel, modes: int, n_el: int) -> tuple[np.ndarray, np.ndarray]:
     """`FEModel.eig`; a model the count or the polish finds too ill-conditioned names ``elements_per_segment``
-    when the blade is subdivided: the assembly's rounding grows like the fourth power of the element count,
-    so fewer elements per segment is the fix (the blade's own stations are at fault only with one)."""
+    when the subdivision is the cause: the assembly's rounding grows like the fourth power of the element
+    count, so when the blade's own stations (one element per segment) do resolve the modes, fewer elements
+    per segment is the fix; otherwise the stations are at fault and the refusal names ``radius``."""
     try:
         return model.eig(modes)
     except InputError as exc:
-        if exc.field != "radius" or n_el == 1:
+        if exc.field != "radius" or n_el == 1 or not _resolves(model, modes):
             raise
         total = n_el * (model.blade.n_stations - 1)
         raise InputError(f"elements_per_segment: with {n_el} elements per segment ({total} in all) the finite-element "
                          "model is too ill-conditioned to resolve its modes (its rounding grows like the fourth "
-                         "power of the element count); use fewer elements per segment, or mykl.solve",
-                         field="elements_per_segment", value=n_el) from exc
+                         "power of the element count; one element per segment resolves them); use fewer elements "
+                         "per segment, or mykl.solve", field="elements_per_segment", value=n_el) from exc
+
+
+def _resolves(model: FEModel, modes: int) -> bool:
+    """Whether the same model with one element per segment resolves the modes."""
+    mass = "lumped" if model.mesh.lumped else "distributed"
+    coarse = FEModel(model.blade, model.rpm, model.axis, 1, mass, model.pitch, model.extra, model.options)
+    try:
+        coarse.eig(modes)
+    except InputError:
+        return False
+    return True
 
 
 def _refuse_torsion(blade: Blade, axis: str) -> None:
