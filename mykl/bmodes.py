@@ -39,6 +39,10 @@ frequencies and whose printed shapes are mykl's with the lag and the twist negat
 fields: pybmodes 1.19.1 ignores ``bl_thp`` (fold a pitch into ``str_tw`` for it), and BModes v3.00
 reads the value on the ``cm_axial`` line into ``cm_loc`` (pybmodes likewise takes a blade's chordwise
 tip offset from ``cm_axial``); mykl reads ``cm_loc`` and refuses a nonzero ``cm_axial``.
+
+Both main-file layouts are read: the current one, and BModes v1.03's (its CertTest decks), which labels
+the rotor speed ``romg`` and ``romg_mult`` (`LEGACY_LABELS`) and has no ``cm_axial`` line (an axial
+tip-mass offset of zero).
 """
 
 from __future__ import annotations
@@ -60,6 +64,10 @@ MAIN_FIELDS = ("beam_type", "rot_rpm", "rpm_mult", "radius", "hub_rad", "precone
                "sec_props_file", "sec_mass_mult", "flp_iner_mult", "lag_iner_mult", "flp_stff_mult",
                "edge_stff_mult", "tor_stff_mult", "axial_stff_mult", "cg_offst_mult", "sc_offst_mult",
                "tc_offst_mult", "nselt")
+#: labels of the BModes v1.03 main-file layout (NREL's CertTest decks) and the fields they hold
+LEGACY_LABELS = {"romg": "rot_rpm", "romg_mult": "rpm_mult"}
+#: fields the v1.03 layout does not have, and the value it implies
+OPTIONAL_FIELDS = {"cm_axial": "0"}
 #: section columns scaled by each multiplier
 MULTIPLIERS = {"sec_mass_mult": "mass_den", "flp_iner_mult": "flp_iner", "lag_iner_mult": "edge_iner",
                "flp_stff_mult": "flp_stff", "edge_stff_mult": "edge_stff", "tor_stff_mult": "tor_stff",
@@ -111,8 +119,12 @@ def _read_main(path: Path) -> tuple[dict[str, Any], dict[str, int], np.ndarray]:
             tokens = text.split()
         if len(tokens) >= 2:
             label = tokens[1].rstrip(":").lower()
+            label = LEGACY_LABELS.get(label, label)
             if label in MAIN_FIELDS and label not in values:
                 values[label], lines[label] = tokens[0], n
+    for field, implied in OPTIONAL_FIELDS.items():
+        if field not in values:
+            values[field], lines[field] = implied, 0
     for field in MAIN_FIELDS:
         if field not in values:
             raise _fail(path, None, field, f"the deck has no '{field}' line (a value followed by the label "

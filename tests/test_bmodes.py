@@ -180,3 +180,31 @@ def test_cli_analyses_a_deck(capsys):
     first = float(capsys.readouterr().out.splitlines()[-2].split()[1])
     L, gj, ip = 31.623, 1e5, 2e-3
     assert first == pytest.approx(math.pi / (2 * L) * math.sqrt(gj / ip), rel=2e-3)  # 20 segments, 2nd order
+
+
+def test_the_v103_layout_reads_as_the_current_one(tmp_path):
+    """NREL's CertTest deck Test01 as distributed in the BModes v1.03 layout (the rotor speed labelled ``romg``
+    and ``romg_mult``, no ``cm_axial`` line) and its values in the current layout are the same blade, field by
+    field (the shear-centre offsets, which mykl refuses, zeroed in both)."""
+    import dataclasses
+    import shutil
+
+    from test_bmodes_twisted import edited_deck
+
+    source = tmp_path / "as_distributed"
+    source.mkdir()
+    shutil.copy(DATA / "certtest_v103_nonunif_blade.bmi", source)
+    shutil.copy(DATA / "certtest_blade_sec_props.dat", source / "blade_sec_props.dat")
+    old = Blade.from_bmodes(edited_deck(source / "certtest_v103_nonunif_blade.bmi", tmp_path / "old",
+                                        columns={"sc_offst": 0.0}), rigid_axial=True)
+    new = Blade.from_bmodes(edited_deck(DATA / "certtest_nonunif_blade.bmi", tmp_path / "new",
+                                        columns={"sc_offst": 0.0}), rigid_axial=True)
+    assert old.nominal_rpm == 120.0  # 60 RPM x 2
+    for f in dataclasses.fields(Blade):
+        a, b = getattr(old, f.name), getattr(new, f.name)
+        if f.name in ("name", "source"):
+            continue
+        if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
+            np.testing.assert_array_equal(a, b, err_msg=f.name)
+        else:
+            assert a == b, f.name
