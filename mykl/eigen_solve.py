@@ -23,7 +23,7 @@ from .checks import RPM_TO_RAD_S
 from .eigen import _DOF_NAMES, LumpedSystem
 from .eigen_energy import energies_and_forces, refine, total_energy
 from .errors import InputError
-from .options import DEFAULT_OPTIONS, SolverOptions
+from .options import DEFAULT_OPTIONS, SolverOptions, same_root
 
 #: the eigen path answers only when every root's rounding bound is below this fraction of it; otherwise
 #: the transfer-matrix search polishes its roots (a warm start from them). The energies' bound grows only
@@ -245,13 +245,19 @@ class Certified:
 
     Attributes
     ----------
-    w2 : (S, k) the Rayleigh quotients, ascending, rad^2/s^2 (scaled problem), rigid modes exactly 0
-    x : (S, n, k) their vectors
-    unstable : (S,) bool, a negative elastic root (the blade is statically unstable at that speed)
-    unresolved : (S,) bool, a root whose rounding bound exceeds `ACCURACY` of it
-    rough : (S,) bool, an elastic mode whose accurate residual exceeds `RESIDUAL_LIMIT` (its vectors need
+    w2 : numpy.ndarray
+        shape (S, k): the Rayleigh quotients, ascending, rad^2/s^2 (scaled problem), rigid modes exactly 0
+    x : numpy.ndarray
+        shape (S, n, k): their vectors
+    unstable : numpy.ndarray
+        shape (S,), bool: a negative elastic root (the blade is statically unstable at that speed)
+    unresolved : numpy.ndarray
+        shape (S,), bool: a root whose rounding bound exceeds `ACCURACY` of it
+    rough : numpy.ndarray
+        shape (S,), bool: an elastic mode whose accurate residual exceeds `RESIDUAL_LIMIT` (its vectors need
         refining before the roots can be trusted; checked only when no ``vector_error`` is given)
-    estimate : (S, k) the w^2 estimates an unresolved speed hands on
+    estimate : numpy.ndarray
+        shape (S, k): the w^2 estimates an unresolved speed hands on
     """
 
     w2: np.ndarray
@@ -337,7 +343,7 @@ def _vector_error(raw: list, w2: list, repeat_tol: float) -> list:
     floor = 1e-300 * max(max(size, default=0.0), 1e-300)
     out = []
     for i, (e, v) in enumerate(zip(raw, w2)):
-        gaps = [abs(u - v) for j, u in enumerate(w2) if abs(u - v) > repeat_tol * max(size[i], size[j])]
+        gaps = [abs(u - v) for u in w2 if not same_root(u, v, repeat_tol)]
         gap = min(gaps) if gaps else max(size[i], floor)
         out.append((e - v) ** 2 / gap)
     return out

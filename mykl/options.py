@@ -51,8 +51,9 @@ class SolverOptions:
         (bending scale against ``Omega^2``) and more; 1e-20 keeps a margin below where it was
         seen to fail. Default 1e-20.
     repeat_tol : float
-        Roots closer than ``repeat_tol`` times the largest one are one repeated root (their mode
-        shapes span its eigenspace). Default 1e-10.
+        Two roots (w^2) equal to ``repeat_tol`` *of themselves* are one repeated root (their mode
+        shapes span its eigenspace; `same_root`). Roots that are merely small beside the largest are
+        distinct: the near-rigid flap and lag of a hinged blade turning very slowly. Default 1e-10.
     x_max : float
         Largest ``l sqrt(T / EI)`` of a tensioned segment: beyond it its clamped stiffness loses
         every digit (a boundary layer thinner than the segment). Default 12.
@@ -161,6 +162,12 @@ class SolverOptions:
 
 #: The defaults used when no ``options`` are given.
 DEFAULT_OPTIONS = SolverOptions()
+
+
+def same_root(a: float, b: float, repeat_tol: float) -> bool:
+    """Whether two roots ``a``, ``b`` (w^2, rad^2/s^2) are one repeated root: ``|a - b| <= repeat_tol
+    max(|a|, |b|)`` (`SolverOptions.repeat_tol`; two exact zeros, rigid modes, are one)."""
+    return abs(a - b) <= repeat_tol * max(abs(a), abs(b))
 
 
 def options_of(options: Any) -> SolverOptions:

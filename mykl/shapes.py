@@ -6,7 +6,7 @@ import numpy as np
 
 from .blade import Blade
 from .isolation import back_substitute, null_vectors
-from .options import DEFAULT_OPTIONS, SolverOptions
+from .options import DEFAULT_OPTIONS, SolverOptions, same_root
 from .results import ModeShapes
 from .transfer import Chain, propagate
 
@@ -38,8 +38,8 @@ def shapes_from_states(states: np.ndarray, blade: Blade, w2: np.ndarray,
 
     Shared by every method (`mode_shapes` here, `mykl.eigen`). Stations inboard of an outboard lag
     hinge are prepended (`_with_hub_stations`); a repeated root (``w2`` entries equal to
-    ``repeat_tol`` of the largest) is given the mass-orthogonal basis of `_split_group` (pure flap
-    and pure lag where the blade allows it); every mode is scaled to unit tip deflection
+    ``repeat_tol`` of themselves, `mykl.options.same_root`) is given the mass-orthogonal basis of
+    `_split_group` (pure flap and pure lag where the blade allows it); every mode is scaled to unit tip deflection
     (coupled: its larger tip component).
     """
     D = states.shape[-1]
@@ -63,11 +63,10 @@ def shapes_from_states(states: np.ndarray, blade: Blade, w2: np.ndarray,
 
 
 def repeat_groups(w2: np.ndarray, repeat_tol: float) -> list[tuple[int, int]]:
-    """The runs ``[a, b)`` of repeated roots in ascending ``w2``: neighbours within ``repeat_tol``
-    times the largest ``|w2|`` (`mykl.options.SolverOptions.repeat_tol`) belong to one run."""
+    """The runs ``[a, b)`` of repeated roots in ascending ``w2``: neighbours that are one root
+    (`mykl.options.same_root`, equal to ``repeat_tol`` of themselves) belong to one run."""
     values = w2.tolist()
-    tol = repeat_tol * max(max(map(abs, values), default=0.0), 1e-300)
-    cuts = [i for i in range(1, len(values)) if abs(values[i] - values[i - 1]) > tol]
+    cuts = [i for i in range(1, len(values)) if not same_root(values[i - 1], values[i], repeat_tol)]
     return list(zip([0, *cuts], [*cuts, len(values)]))
 
 

@@ -126,3 +126,16 @@ def test_near_rigid_modes_of_a_very_slow_rotor_are_not_certified_wrong(rpm):
         assert res.search == "transfer"  # handed over: the eigen path could not certify the pair
         # the transfer search's own accuracy at such a slow rotation (7e-6 on the flap at 2.5e-4 RPM)
         np.testing.assert_allclose(res.omega[:2], [lag, flap], rtol=1e-5)
+
+
+def test_roots_small_beside_the_largest_are_not_one_repeated_root():
+    """The rule of `mykl.options.same_root`, shared by the eigen path's certification and the shapes: the
+    near-rigid lag and flap of a slow hinged rotor (w^2 4e-9 and 1.5e-8 beside 400) are two roots; exact
+    zeros (rigid modes) and roots equal to 1e-12 of themselves are one."""
+    from mykl.options import DEFAULT_OPTIONS, same_root
+    from mykl.shapes import repeat_groups
+
+    tol = DEFAULT_OPTIONS.repeat_tol
+    assert repeat_groups(np.array([3.7e-9, 1.5e-8, 400.0]), tol) == [(0, 1), (1, 2), (2, 3)]
+    assert repeat_groups(np.array([0.0, 0.0, 2.0, 2.0 * (1 + 1e-12), 5.0]), tol) == [(0, 2), (2, 4), (4, 5)]
+    assert same_root(0.0, 0.0, tol) and not same_root(0.0, 1e-300, tol)
