@@ -325,13 +325,15 @@ def solve_with_torsion(blade: Blade, rpm: float | None, axis: str, modes: int | 
                        omega_range: Any, pitch: float, near: Any, method: str | None) -> StationShapesResult:
     """`mykl.solve` for ``axis="torsion"`` (`mykl.torsion.solve_torsion`) and the flap-lag-torsion ``"coupled"``.
 
-    These analyses are the default convention's with the exact count (torsion: transfer matrices;
-    flap-lag-torsion: ``method`` "eigen", the default, or "transfer", `solve_flt`); the thesis
-    convention, ``omega_range``, ``near`` and other methods are refused with a clear error.
+    These analyses are the default convention's with the exact count (torsion: ``method`` "transfer",
+    the default, Holzer's search, or "eigen", `mykl.torsion_eigen`; flap-lag-torsion: "eigen", the
+    default, or "transfer", `solve_flt`); the thesis convention, ``omega_range``, ``near`` and other
+    methods are refused with a clear error.
     """
     from .torsion import solve_torsion
+    from .torsion_eigen import solve_torsion_eigen
 
-    methods = ("transfer",) if axis == "torsion" else ("eigen", "transfer")
+    methods = ("transfer", "eigen") if axis == "torsion" else ("eigen", "transfer")
     method = method or methods[0]
     for name, value, ok in (("convention", convention, convention == "default"),
                             ("omega_range", omega_range, omega_range is None), ("near", near, near is None),
@@ -341,5 +343,8 @@ def solve_with_torsion(blade: Blade, rpm: float | None, axis: str, modes: int | 
                              f"analysis (default convention, transfer matrices, modes=N); leave {name} out",
                              field=name, value=value)
     if axis == "torsion":
+        if method == "eigen":
+            return solve_torsion_eigen(blade, speed_of(blade, rpm), None if modes is None else check_modes(modes),
+                                       check_finite("pitch", pitch))
         return solve_torsion(blade, rpm, modes, pitch)
     return solve_flt(blade, rpm, modes, pitch, method)

@@ -357,7 +357,8 @@ def solve(blade: Blade | str, rpm: float | None = None, axis: str = "flatwise", 
         Solution method, a key of `METHODS`: "transfer" (the transfer-matrix search) or "eigen"
         (the same lumped model as a symmetric matrix eigenproblem, `mykl.eigen`; default
         convention only). Default `default_method`: "eigen" for the default convention,
-        "transfer" for the thesis's and for a warm start (torsion: "transfer"; flap-lag-torsion: "eigen").
+        "transfer" for the thesis's and for a warm start (torsion: "transfer", Holzer's search, with
+        "eigen" available, `mykl.torsion_eigen`; flap-lag-torsion: "eigen").
     options : SolverOptions, optional
         Numeric thresholds (default `mykl.options.DEFAULT_OPTIONS`).
 

@@ -217,9 +217,10 @@ def test_all_axis_with_the_eigen_method_sweeps_torsion_by_holzer():
     np.testing.assert_array_equal(fr.omega[-2:], tor.omega)
     bend = mykl.fan(b, rpm, axis="both", modes=2, method="eigen")
     np.testing.assert_array_equal(fr.omega[:4], bend.omega)
-    with pytest.raises(mykl.InputError) as exc:
-        mykl.fan(b, rpm, axis="torsion", modes=2, method="eigen")
-    assert exc.value.field == "method"
+    # the torsion family's own eigen method (mykl.torsion_eigen): the same curves to rounding
+    eig = mykl.fan(b, rpm, axis="torsion", modes=2, method="eigen")
+    np.testing.assert_allclose(eig.omega, tor.omega, rtol=1e-10)
+    assert all(r.search == "eigen" for r in eig.results["torsion"])
 
 
 def test_margins_rank_torsion_by_the_pitch_link_harmonics():

@@ -246,8 +246,9 @@ def fan(blade: Blade | str, rpm: Sequence[float] | np.ndarray | None = None, axi
     method : str, optional
         The method of `mykl.solve` at each speed (default: its default, the assembled eigenproblem
         for the default convention; "transfer" sweeps with the count-confirmed warm start). The torsion
-        analysis has only the transfer matrices (Holzer): ``axis="torsion"`` takes "transfer" or None,
-        and with ``axis="all"`` the method applies to the bending families. The flap-lag-torsion
+        analysis defaults to Holzer's transfer search: ``axis="torsion"`` takes "transfer", None or
+        "eigen" (`mykl.torsion_eigen`), and with ``axis="all"`` the method applies to the bending
+        families (the torsion family keeps its default). The flap-lag-torsion
         "coupled" fan takes "eigen" (default) or "transfer", without the warm start.
 
     Returns
