@@ -91,8 +91,11 @@ def test_every_mode_of_the_lumped_model():
 def test_methods_refused_where_they_do_not_apply():
     blade = _tapered()
     with pytest.raises(mykl.InputError) as exc:
-        mykl.solve(blade, 0.0, "torsion", modes=2, method="eigen")
+        mykl.solve(blade, 0.0, "torsion", modes=2, method="fem")
     assert exc.value.field == "method"
+    # the torsion analysis has both methods (mykl.torsion_eigen), with the same roots
+    np.testing.assert_allclose(mykl.solve(blade, 0.0, "torsion", modes=2, method="eigen").omega,
+                               mykl.solve(blade, 0.0, "torsion", modes=2).omega, rtol=1e-10)
     with pytest.raises(mykl.InputError) as exc:
         mykl.solve(blade, 0.0, "coupled", modes=2, method="fem")
     assert exc.value.field == "method"
