@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -91,34 +92,50 @@ def _condensed(K_bb: np.ndarray, K_ba: np.ndarray, per_station: int) -> np.ndarr
     return R if info == 0 else np.linalg.solve(K_bb, K_ba)
 
 
-def _dense(system: LumpedSystem, select: dict) -> Eigenpairs:
+def lowest_pairs(K: np.ndarray, a: np.ndarray, b: np.ndarray, select: dict, per_station: int,
+                 mass: np.ndarray | None = None, M_aa: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """The lowest eigenpairs of ``K x = w^2 M x`` with the unknowns ``b`` massless: ``(w2 (k,), x (n, k))``.
+
+    The massless unknowns are condensed out exactly (`_condensed`; at most ``per_station`` of them at a
+    station), and the moving ones ``a`` carry the diagonal ``mass`` or the block ``M_aa`` (reduced by
+    `_reduce_mass`). The condensed symmetric problem is solved by LAPACK ``syevr`` on its lower triangle
+    (as `scipy.linalg.eigh`), ``select`` ``{"subset_by_index": (lo, hi)}`` or ``{"subset_by_value": (lo, hi)}``
+    (``lo < w2 <= hi``). ``x`` is mass-normalised (``x^T M x = 1``).
+    """
     import scipy.linalg.lapack as lapack
 
-    K = system.K_scaled
-    a = system.massive
-    b = massless(system)
     K_b = K.take(b, axis=0)
     K_ba = K_b.take(a, axis=1)
-    R = _condensed(K_b.take(b, axis=1), K_ba, int(np.bincount(system.free[b] // system.per_station).max(initial=0)))
+    R = _condensed(K_b.take(b, axis=1), K_ba, per_station)
     K_c = K.take(a, axis=0).take(a, axis=1) - K_ba.T @ R
-    if system.diagonal_mass:
-        s = 1.0 / np.sqrt(system.mass_diagonal[a])
+    if M_aa is None:
+        s = 1.0 / np.sqrt(mass)
         A = K_c * np.outer(s, s)
         S = None
     else:
-        A, S = _reduce_mass(K_c, system.M_scaled[np.ix_(a, a)])
-    if "subset_by_index" in select:  # LAPACK syevr on the lower triangle, as scipy.linalg.eigh
+        A, S = _reduce_mass(K_c, M_aa)
+    if "subset_by_index" in select:
         lo, hi = select["subset_by_index"]
         w2, u, found, _, info = lapack.dsyevr(A, compute_v=1, range="I", lower=1, il=lo + 1, iu=hi + 1)
     else:
         lo, hi = select["subset_by_value"]
         w2, u, found, _, info = lapack.dsyevr(A, compute_v=1, range="V", lower=1, vl=lo, vu=hi)
     if info != 0:
-        raise np.linalg.LinAlgError(f"LAPACK syevr failed (info = {info}) on the condensed lumped blade")
+        raise np.linalg.LinAlgError(f"LAPACK syevr failed (info = {info}) on the condensed problem")
     w2, u = w2[:found], u[:, :found]
-    x = np.zeros((system.n, w2.size))
+    x = np.zeros((K.shape[0], w2.size))
     x[a] = u * s[:, None] if S is None else S @ u
     x[b] = -R @ x[a]
+    return w2, x
+
+
+def _dense(system: LumpedSystem, select: dict) -> Eigenpairs:
+    a, b = system.massive, massless(system)
+    per_station = int(np.bincount(system.free[b] // system.per_station).max(initial=0))
+    if system.diagonal_mass:
+        w2, x = lowest_pairs(system.K_scaled, a, b, select, per_station, mass=system.mass_diagonal[a])
+    else:
+        w2, x = lowest_pairs(system.K_scaled, a, b, select, per_station, M_aa=system.M_scaled[np.ix_(a, a)])
     return Eigenpairs(w2=w2, x=x)
 
 
@@ -284,38 +301,49 @@ def certify(system: LumpedSystem, raw: np.ndarray, x: np.ndarray, elements: np.n
     mass = np.einsum("snk,snk->sk", x, Mx)
     if vector_error is None:
         energy, rounding, Kx = energies_and_forces(system, elements, omega2, tension, x)
-        r = Kx - Mx * (energy / mass)[:, None, :]  # the residual relative to the forces, squared
+        w2 = energy / mass
+        r = Kx - Mx * w2[:, None, :]  # the residual relative to the forces, squared
         residual2 = (np.einsum("snk,snk->sk", r, r) / np.maximum(np.einsum("snk,snk->sk", Kx, Kx), 1e-300)).tolist()
         vector_error = [None] * len(rigid)
     else:
         energy, rounding = total_energy(elements, system, omega2, tension, x)
+        w2 = energy / mass
         residual2, vector_error = [None] * len(rigid), vector_error.tolist()
-    w2 = energy / mass
-    rows = zip(raw.tolist(), w2.tolist(), (rounding / mass).tolist(), residual2, vector_error, rigid, delta.tolist())
+    ranks = [min(modes.shape[1], w2.shape[1]) for modes in rigid]
+    rows = zip(raw.tolist(), w2.tolist(), (rounding / mass).tolist(), residual2, vector_error, ranks, delta.tolist())
     judged = [_judged(*row, repeat_tol) for row in rows]
-    w2 = np.array([j[0] for j in judged]).reshape(w2.shape)
-    for s, (modes, j) in enumerate(zip(rigid, judged)):
-        r = min(modes.shape[1], w2.shape[1])
+    for s, (modes, r, j) in enumerate(zip(rigid, ranks, judged)):
         x[s, :, :r] = modes[:, :r]
-        if j[1] != sorted(j[1]):
-            x[s] = x[s][:, j[1]]
-    flags = np.array([j[2:5] for j in judged], dtype=bool).reshape(len(judged), 3)
-    return Certified(w2=w2, x=x, unstable=flags[:, 0], unresolved=flags[:, 1], rough=flags[:, 2],
-                     estimate=np.array([j[5] for j in judged]).reshape(w2.shape))
+        if j.order != sorted(j.order):
+            x[s] = x[s][:, j.order]
+    w2 = np.array([j.w2 for j in judged]).reshape(w2.shape)
+    return Certified(w2=w2, x=x, unstable=np.array([j.unstable for j in judged], dtype=bool),
+                     unresolved=np.array([j.unresolved for j in judged], dtype=bool),
+                     rough=np.array([j.rough for j in judged], dtype=bool),
+                     estimate=np.array([j.estimate for j in judged]).reshape(w2.shape))
+
+
+class Judgement(NamedTuple):
+    """`_judged`'s verdict on one speed: ``w2`` its values in ascending order, ``order`` the stable order of
+    its columns, the flags of `Certified` and ``estimate`` the w^2 an unresolved speed hands on."""
+
+    w2: list
+    order: list
+    unstable: bool
+    unresolved: bool
+    rough: bool
+    estimate: list
 
 
 def _judged(raw: list, w2: list, rounding: list, residual2: list | None, vector_error: list | None,
-            rigid: np.ndarray, delta: float, repeat_tol: float) -> tuple:
+            r: int, delta: float, repeat_tol: float) -> Judgement:
     """The rules of `certify` at one speed, on its k values (plain floats: k is a handful).
 
     ``w2`` the Rayleigh quotients, ``rounding`` their rounding bounds (relative to the modal masses),
     ``residual2`` the squared relative residuals (None: not checked), ``vector_error`` the bound from the
-    vectors (None: `_vector_error`). The lowest ``r`` (the rigid modes' count) are exact zeros. Returns
-    ``(w2, order, unstable, unresolved, rough, estimate)``: the values in ascending order, the stable
-    order of the columns, and the flags and estimates of `Certified`.
+    vectors (None: `_vector_error`). The lowest ``r`` (the rigid modes' count) are exact zeros.
     """
     k = len(w2)
-    r = min(rigid.shape[1], k)
     vec = _vector_error(raw, w2, repeat_tol) if vector_error is None else vector_error
     err = [a + b for a, b in zip(rounding, vec)]
     w2 = [0.0] * r + w2[r:]
@@ -326,7 +354,7 @@ def _judged(raw: list, w2: list, rounding: list, residual2: list | None, vector_
     estimate = [0.0] * r + [max(v, 0.0) for v in w2[r:]]
     w2 = [0.0 if abs(v) <= delta else v for v in w2]  # the rigid-mode rule of `SolverOptions.rigid_threshold`
     order = sorted(range(k), key=w2.__getitem__)  # stable: equal values keep their order
-    return [w2[i] for i in order], order, unstable, unresolved, rough, estimate
+    return Judgement([w2[i] for i in order], order, unstable, unresolved, rough, estimate)
 
 
 def _vector_error(raw: list, w2: list, repeat_tol: float) -> list:

@@ -8,12 +8,13 @@ the diagonal of both end stations, ``-k_j`` between them), ``P_j`` and ``k_p`` o
 M = diag(I). It is the dynamic stiffness whose pivots, eliminated from the tip, are Holzer's count,
 so its roots are exactly the transfer search's.
 
-The stations without inertia are condensed out exactly and the rest solved by LAPACK (`syevr`), as
-in `mykl.eigen_solve`. Each root is then polished and checked by the same rules: its Rayleigh quotient
-from the segments' twist *differences* (so a smooth mode loses no digits to the cancellation of the
-stiffnesses), its rounding bound against `mykl.eigen_solve.ACCURACY`, the accurate residual against
-`mykl.eigen_solve.RESIDUAL_LIMIT` (`mykl.eigen_solve._judged`). Roots it cannot certify are found
-by the transfer search instead (``search="transfer"``).
+The stations without inertia are condensed out exactly and the rest solved by LAPACK (`syevr`), by
+the dense solver of the bending path (`mykl.eigen_solve.lowest_pairs`). Each root is then polished
+and checked by the same rules: its Rayleigh quotient from the segments' twist *differences* (so a
+smooth mode loses no digits to the cancellation of the stiffnesses), its rounding bound against
+`mykl.eigen_solve.ACCURACY`, the accurate residual against `mykl.eigen_solve.RESIDUAL_LIMIT`
+(`mykl.eigen_solve._judged`). Roots it cannot certify are found by the transfer search instead
+(``search="transfer"``).
 
 Units: those of the blade (torque force x length, twist rad); frequencies in rad/s.
 """
@@ -27,7 +28,7 @@ import numpy as np
 
 from .blade import Blade
 from .eigen_energy import ROUNDING
-from .eigen_solve import _judged
+from .eigen_solve import _judged, lowest_pairs
 from .options import DEFAULT_MODES, DEFAULT_OPTIONS, SolverOptions
 from .torsion import TorsionChain, TorsionResult, TorsionShapes, build, solve_torsion
 
@@ -60,34 +61,16 @@ def _forces(k: np.ndarray, station: np.ndarray, phi: np.ndarray, first: int):
     rounding bound (m,) each; ``phi`` (n_free, m) on the free stations."""
     full = np.zeros((station.size, phi.shape[1]))
     full[first:] = phi
-    torque = k[:, None] * np.diff(full, axis=0)  # of each segment, outer twist less inner
+    twist = np.diff(full, axis=0)  # of each segment, outer twist less inner
+    torque = k[:, None] * twist
     Kphi = station[:, None] * full
     Kphi[:-1] -= torque
     Kphi[1:] += torque
-    twist = np.diff(full, axis=0)
     energy = np.sum(torque * twist, axis=0) + np.sum(station[:, None] * full**2, axis=0)
     size = np.sum(np.abs(torque * twist), axis=0) + np.sum(np.abs(station)[:, None] * full**2, axis=0)
     # the twist differences carry the rounding of the twists themselves
     size += 2 * np.sum(np.abs(torque) * (np.abs(full[1:]) + np.abs(full[:-1])), axis=0)
     return Kphi[first:], energy, ROUNDING * size
-
-
-def _eigenpairs(K: np.ndarray, inertia: np.ndarray, modes: int) -> tuple[np.ndarray, np.ndarray]:
-    """The ``modes`` lowest pairs of ``K phi = w^2 diag(inertia) phi``, massless stations condensed."""
-    import scipy.linalg.lapack as lapack
-
-    a, b = np.flatnonzero(inertia > 0), np.flatnonzero(inertia <= 0)
-    K_ba = K[np.ix_(b, a)]
-    R = np.linalg.solve(K[np.ix_(b, b)], K_ba) if b.size else np.zeros((0, a.size))
-    s = 1.0 / np.sqrt(inertia[a])
-    A = (K[np.ix_(a, a)] - K_ba.T @ R) * np.outer(s, s)
-    w2, u, found, _, info = lapack.dsyevr(A, compute_v=1, range="I", lower=1, il=1, iu=modes)
-    if info != 0:
-        raise np.linalg.LinAlgError(f"LAPACK syevr failed (info = {info}) on the torsion chain")
-    phi = np.zeros((K.shape[0], found))
-    phi[a] = u[:, :found] * s[:, None]
-    phi[b] = -R @ phi[a]
-    return w2[:found], phi
 
 
 def solve_torsion_eigen(blade: Blade, rpm: float, modes: int | None = None, pitch: float = 0.0,
@@ -102,7 +85,10 @@ def solve_torsion_eigen(blade: Blade, rpm: float, modes: int | None = None, pitc
     if modes > chain.available:  # the transfer search words the refusal
         return solve_torsion(blade, rpm, modes, pitch)
     k, station, inertia, first = _parts(chain)
-    raw, phi = _eigenpairs(_stiffness_matrix(k, station, first), inertia[first:], modes)
+    moving = inertia[first:] > 0  # the stations without inertia are condensed out (one unknown each)
+    a, b = np.flatnonzero(moving), np.flatnonzero(~moving)
+    raw, phi = lowest_pairs(_stiffness_matrix(k, station, first), a, b, {"subset_by_index": (0, modes - 1)}, 1,
+                            mass=inertia[first:][a])
     Kphi, energy, rounding = _forces(k, station, phi, first)
     mass = np.sum(inertia[first:, None] * phi**2, axis=0)
     w2 = energy / mass
@@ -110,12 +96,11 @@ def solve_torsion_eigen(blade: Blade, rpm: float, modes: int | None = None, pitc
     residual2 = np.sum(r**2, axis=0) / np.maximum(np.sum(Kphi**2, axis=0), 1e-300)
     # no rigid modes (the root is clamped in pitch or held by the link); a root at or below zero is the
     # transfer search's to answer (a statically unstable blade, worded there)
-    judged = _judged(raw.tolist(), w2.tolist(), (rounding / mass).tolist(), residual2.tolist(), None,
-                     np.zeros((phi.shape[0], 0)), 0.0, options.repeat_tol)
-    w2s, order, unstable, unresolved, rough, _ = judged
-    if unstable or unresolved or rough or min(w2s, default=1.0) <= 0:
+    j = _judged(raw.tolist(), w2.tolist(), (rounding / mass).tolist(), residual2.tolist(), None, 0, 0.0,
+                options.repeat_tol)
+    if j.unstable or j.unresolved or j.rough or min(j.w2, default=1.0) <= 0:
         return dataclasses.replace(solve_torsion(blade, rpm, modes, pitch), search="transfer")
-    phi = phi[:, order]
+    phi = phi[:, j.order]
     full = np.zeros((blade.n_stations, phi.shape[1]))
     full[first:] = phi
     tip = full[-1]
@@ -128,5 +113,5 @@ def solve_torsion_eigen(blade: Blade, rpm: float, modes: int | None = None, pitc
         arr.setflags(write=False)
     shapes = TorsionShapes(radius=blade.radius, twist=twist, torque=torque, units=blade.units)
     return TorsionResult(blade=blade, rpm=rpm, axis="torsion", convention="default",
-                         omega=np.sqrt(np.array(w2s)), centrifugal_force=blade.centrifugal_force(rpm),
+                         omega=np.sqrt(np.array(j.w2)), centrifugal_force=blade.centrifugal_force(rpm),
                          shapes=shapes, pitch=pitch, search="eigen")
