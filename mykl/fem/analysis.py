@@ -101,11 +101,12 @@ def _check_conditioning(model: FEModel) -> None:
                                         f"error near {c:.1g}"), stacklevel=3)
 
 
-def _eig(model: FEModel, modes: int, n_el: int) -> tuple[np.ndarray, np.ndarray]:
+def _eig(model: FEModel, modes: int) -> tuple[np.ndarray, np.ndarray]:
     """`FEModel.eig`; a model the count or the polish finds too ill-conditioned names ``elements_per_segment``
     when the subdivision is the cause: the assembly's rounding grows like the fourth power of the element
     count, so when the blade's own stations (one element per segment) do resolve the modes, fewer elements
     per segment is the fix; otherwise the stations are at fault and the refusal names ``radius``."""
+    n_el = model.mesh.eps
     try:
         return model.eig(modes)
     except InputError as exc:
@@ -120,8 +121,7 @@ def _eig(model: FEModel, modes: int, n_el: int) -> tuple[np.ndarray, np.ndarray]
 
 def _resolves(model: FEModel, modes: int) -> bool:
     """Whether the same model with one element per segment resolves the modes."""
-    mass = "lumped" if model.mesh.lumped else "distributed"
-    coarse = FEModel(model.blade, model.rpm, model.axis, 1, mass, model.pitch, model.extra, model.options)
+    coarse = FEModel(model.blade, model.rpm, model.axis, 1, model.mass_model, model.pitch, model.extra, model.options)
     try:
         coarse.eig(modes)
     except InputError:
@@ -180,7 +180,7 @@ def solve(blade: Blade | str, rpm: float | None = None, axis: str = "flatwise", 
     _refuse_torsion(resolve(blade), axis)
     model = build(blade, rpm, axis, modes, elements_per_segment, mass, pitch, point_masses, options)
     blade = model.blade
-    w2, q = _eig(model, int(modes), int(elements_per_segment))
+    w2, q = _eig(model, int(modes))
     _check_resolved(model, w2)
     zero = model.options.rigid_threshold(blade, model.Om, float(np.sum(model.extra)))
     if w2[0] < -zero:

@@ -47,6 +47,8 @@ class FEModel:
 
     Attributes
     ----------
+    mass_model : str
+        The ``mass`` argument, "lumped" or "distributed".
     K : scipy.sparse.csr_matrix
         Global stiffness (elastic + centrifugal - in-plane softening, the rotary inertia's centrifugal
         terms), all dofs.
@@ -79,7 +81,7 @@ class FEModel:
                  pitch: float, point_masses: np.ndarray, options: SolverOptions = DEFAULT_OPTIONS):
         require_plain_root(blade, "the finite-element model")
         self.blade, self.axis, self.rpm, self.pitch, self.options = blade, axis, rpm, pitch, options
-        self.extra = point_masses
+        self.mass_model, self.extra = mass, point_masses
         self.Om = rpm_to_rad_s(rpm)
         self.mesh = Mesh(blade, elements_per_segment, mass, point_masses, self.Om)
         self.nd = dofs_per_node(axis)
