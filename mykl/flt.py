@@ -48,7 +48,7 @@ from .checks import check_choice, check_finite, check_modes, rpm_to_rad_s, speed
 from .derivation_torsion import numeric_matrices, numeric_station
 from .errors import InputError
 from .isolation import back_substitute, lowest_roots, null_vectors, repeat_ranks
-from .options import DEFAULT_MODES
+from .options import DEFAULT_MODES, DEFAULT_OPTIONS
 from .shape_results import StationShapesResult
 from .torsion import require_torsion
 from .transfer import _LAYOUT, Propagation, _negative_count, _orthonormalise, _rank
@@ -226,7 +226,7 @@ class FLTShapes:
 def mode_shapes(chain: FLTChain, blade: Blade, w2: np.ndarray) -> FLTShapes:
     """States at every station at the roots ``w2``, back-substituted from the root condition."""
     p = propagate(chain, w2, count=False, keep=True)
-    rank = repeat_ranks(w2, 1e-10 * max(float(np.max(np.abs(w2), initial=0.0)), 1e-300))
+    rank = repeat_ranks(w2, DEFAULT_OPTIONS.repeat_tol)
     c = null_vectors(chain.root_matrix @ p.states[-1], rank)
     return shapes_from_states(back_substitute(p.states, p.factors, c)[:, ::-1, :] / chain.scale, blade)
 

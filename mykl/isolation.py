@@ -24,6 +24,7 @@ from collections.abc import Callable
 import numpy as np
 
 from .errors import InputError
+from .options import same_root
 
 _EPS = np.finfo(float).eps
 
@@ -174,11 +175,13 @@ def lowest_roots(evaluate: Evaluator, modes: int, scale: float, available: int) 
     return out
 
 
-def repeat_ranks(w2: np.ndarray, tol: float) -> np.ndarray:
-    """Position of each root within its run of repeated roots (consecutive within ``tol``): 0, 1, ..."""
-    rank = np.zeros(w2.size, dtype=int)
-    for i in range(1, w2.size):
-        if abs(w2[i] - w2[i - 1]) <= tol:
+def repeat_ranks(w2: np.ndarray, repeat_tol: float) -> np.ndarray:
+    """Position of each root within its run of repeated roots in ascending ``w2``: 0, 1, ... (consecutive
+    roots that are one root, `mykl.options.same_root`: equal to ``repeat_tol`` of themselves)."""
+    values = np.asarray(w2, dtype=float).tolist()
+    rank = np.zeros(len(values), dtype=int)
+    for i in range(1, len(values)):
+        if same_root(values[i - 1], values[i], repeat_tol):
             rank[i] = rank[i - 1] + 1
     return rank
 

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 
 from .blade import Blade
-from .isolation import back_substitute, null_vectors
-from .options import DEFAULT_OPTIONS, SolverOptions, same_root
+from .isolation import back_substitute, null_vectors, repeat_ranks
+from .options import DEFAULT_OPTIONS, SolverOptions
 from .results import ModeShapes
 from .transfer import Chain, propagate
 
@@ -22,9 +22,8 @@ def mode_shapes(chain: Chain, blade: Blade, w2: np.ndarray,
     blade allows it).
     """
     w2 = np.array(w2, dtype=float)
-    groups = repeat_groups(w2, options.repeat_tol)
-    rank_in_group = np.concatenate([np.arange(b - a) for a, b in groups])
-    for a, b in groups:  # a double root the search split by a few ulp: one value
+    rank_in_group = repeat_ranks(w2, options.repeat_tol)
+    for a, b in repeat_groups(w2, options.repeat_tol):  # a double root the search split by a few ulp: one value
         w2[a:b] = np.mean(w2[a:b])
     p = propagate(chain, w2, count=False, keep=True)
     c = null_vectors(chain.root_matrix @ p.states[-1], rank_in_group)
@@ -63,11 +62,10 @@ def shapes_from_states(states: np.ndarray, blade: Blade, w2: np.ndarray,
 
 
 def repeat_groups(w2: np.ndarray, repeat_tol: float) -> list[tuple[int, int]]:
-    """The runs ``[a, b)`` of repeated roots in ascending ``w2``: neighbours that are one root
-    (`mykl.options.same_root`, equal to ``repeat_tol`` of themselves) belong to one run."""
-    values = w2.tolist()
-    cuts = [i for i in range(1, len(values)) if not same_root(values[i - 1], values[i], repeat_tol)]
-    return list(zip([0, *cuts], [*cuts, len(values)]))
+    """The runs ``[a, b)`` of repeated roots in ascending ``w2`` (`mykl.isolation.repeat_ranks`: neighbours
+    that are one root, `mykl.options.same_root`, belong to one run)."""
+    cuts = np.flatnonzero(repeat_ranks(w2, repeat_tol) == 0)[1:].tolist()
+    return list(zip([0, *cuts], [*cuts, len(w2)]))
 
 
 def _with_hub_stations(states: np.ndarray, blade: Blade) -> np.ndarray:
