@@ -163,6 +163,12 @@ class LumpedSystem:
         """`centrifugal` on the unknowns (per unit Omega^2)."""
         return self._on_unknowns(self.centrifugal)
 
+    @cached_property
+    def point_stiffness(self) -> bool:
+        """Whether the blade has a root spring or a station stiffness (edgewise ``-Omega^2 m``, rotary inertia)."""
+        diag, (_, _, v) = self._station
+        return bool(self.spring.any() or diag.any() or v.size)
+
     @property
     def station_stiffness(self) -> np.ndarray:
         """(n_st, d, d) scaled station stiffness blocks at this speed, ``omega2 * centrifugal``."""

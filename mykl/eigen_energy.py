@@ -24,6 +24,12 @@ if TYPE_CHECKING:
 ROUNDING = float(np.finfo(float).eps)
 
 
+#: per number of displacement unknowns of a station (2 flatwise/edgewise, 4 coupled, 5 flap-lag-torsion):
+#: the slices of the deflection rows (Z, X) and of the slope rows (theta, theta_F, theta_E); a row after
+#: them (the twist phi) has no rigid-rotation term
+_DIRECTIONS = {2: (slice(0, 1), slice(1, 2)), 4: (slice(0, 3, 2), slice(1, 4, 2)), 5: (slice(0, 3, 2), slice(1, 4, 2))}
+
+
 def _gathered(element_dofs: np.ndarray, x: np.ndarray) -> np.ndarray:
     """Each segment's end unknowns ``x_e`` (..., n_seg, 2d, k) from ``x`` (..., n, k); an unknown the root
     fixes (-1 in ``element_dofs``) reads as zero (the -1 picks the zero row appended to ``x``)."""
@@ -34,7 +40,7 @@ def _gathered(element_dofs: np.ndarray, x: np.ndarray) -> np.ndarray:
 def _deformations(elements: np.ndarray, element_dofs: np.ndarray, length: np.ndarray, x: np.ndarray):
     """The segments' inner-end unknowns ``x_i``, deformations ``y`` (the end motion less the rigid motion
     of the inner end: ``Z_o - Z_i - l theta_i``, ``theta_o - theta_i`` per direction, the twist difference),
-    a bound ``y_err`` on the rounding of ``y`` (in units of ``ROUNDING``), ``g = K_oo y`` and ``l theta_i``;
+    the magnitude ``y_err`` whose `ROUNDING` fraction bounds the rounding of ``y``, ``g = K_oo y`` and ``l theta_i``;
     shapes (..., n_seg, d, k) (``l theta_i``: its directions only). The deflection rows of a direction are
     0, 2, its slope rows 1, 3 (`_DIRECTIONS`)."""
     d = elements.shape[-1] // 2
@@ -48,12 +54,6 @@ def _deformations(elements: np.ndarray, element_dofs: np.ndarray, length: np.nda
     y[..., z, :] -= l_th
     y_err[..., z, :] += np.abs(l_th)
     return xi, y, y_err, elements[..., d:, d:] @ y, l_th
-
-
-#: per number of displacement unknowns of a station (2 flatwise/edgewise, 4 coupled, 5 flap-lag-torsion):
-#: the slices of the deflection rows (Z, X) and of the slope rows (theta, theta_F, theta_E); a row after
-#: them (the twist phi) has no rigid-rotation term
-_DIRECTIONS = {2: (slice(0, 1), slice(1, 2)), 4: (slice(0, 3, 2), slice(1, 4, 2)), 5: (slice(0, 3, 2), slice(1, 4, 2))}
 
 
 def _segment_energy(elements: np.ndarray, tension: np.ndarray, parts, total: bool) -> tuple[np.ndarray, np.ndarray]:
@@ -89,18 +89,12 @@ def strain_energies(elements: np.ndarray, element_dofs: np.ndarray, tension: np.
 def _point_terms(system: LumpedSystem, omega2: float | np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The root springs' and the station stiffness's energy (..., k) and its rounding bound (zeros for a
     blade with neither: no root spring, no station stiffness)."""
-    if not _has_point_stiffness(system):
+    if not system.point_stiffness:
         zero = np.zeros(x.shape[:-2] + x.shape[-1:])
         return zero, zero
     springs = np.einsum("i,...im,...im->...m", system.spring, x, x)
     station, station_size = system.station_form(x, omega2)
     return springs + station, ROUNDING * (springs + station_size)
-
-
-def _has_point_stiffness(system: LumpedSystem) -> bool:
-    """Whether the blade has a root spring or a station stiffness (edgewise ``-Omega^2 m``, rotary inertia)."""
-    diag, (_, _, v) = system._station
-    return bool(system.spring.any() or diag.any() or v.size)
 
 
 def total_energy(elements: np.ndarray, system: LumpedSystem, omega2: float | np.ndarray, tension: np.ndarray,
@@ -143,7 +137,7 @@ def _assembled(system: LumpedSystem, f: np.ndarray, x: np.ndarray, omega2: float
     out[..., dofs[:, :d].ravel(), :] = f[..., :d, :].reshape(ends)
     out[..., dofs[:, d:].ravel(), :] += f[..., d:, :].reshape(ends)
     Kx = out[..., :-1, :]
-    if _has_point_stiffness(system):
+    if system.point_stiffness:
         Kx = Kx + system.spring[:, None] * x + system.station_product(x, omega2)
     return Kx
 
