@@ -204,7 +204,8 @@ class ModalResult:
         return text
 
     def sensitivity(self, name: str) -> np.ndarray:
-        """d omega / d(parameter) of every mode: "mass", "ei" ("ei_flat", "ei_edge"), "gj", "hinge_offset", "rpm".
+        """d omega / d(parameter) of every mode: "mass", "ei" ("ei_flat", "ei_edge"), "gj", the section inertias,
+        "pitch_link_stiffness", "hinge_offset", "rpm".
 
         From the mode shapes (no re-solve); see `mykl.sensitivity.sensitivity` for units and shapes.
         """

@@ -52,6 +52,17 @@ def pitch_link(value: Any) -> float:
     return float(value)
 
 
+def finite_pitch_link(blade: Any, purpose: str) -> float:
+    """The blade's pitch-link stiffness, refused when the root is clamped in pitch (``inf``): ``purpose`` (a
+    derivative, a scaling) is not defined for an infinite stiffness."""
+    k_p = float(blade.pitch_link_stiffness)
+    if not np.isfinite(k_p):
+        raise BladeError(f"pitch_link_stiffness: the blade is clamped in pitch (inf), and {purpose} of an infinite "
+                         "stiffness is not defined; give the blade a finite pitch_link_stiffness (moment per radian), "
+                         "e.g. blade.replace(pitch_link_stiffness=...)", field="pitch_link_stiffness", value=k_p)
+    return k_p
+
+
 def tip_mass_changes(blade: Any, mass: float, cg_offset: float, flap_inertia: float,
                      lag_inertia: float) -> dict[str, np.ndarray]:
     """The changed station arrays of ``blade`` with a tip mass added (see `mykl.Blade.with_tip_mass`)."""

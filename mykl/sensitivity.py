@@ -29,11 +29,16 @@ Parameters (`NAMES`):
   ``axis="torsion"`` and the flap-lag-torsion ``axis="coupled"`` (`mykl.sensitivity_torsion`: there
   ``d(omega^2)/d GJ_j = (phi_j - phi_{j-1})^2 / l_j`` for the mode normalised with the whole station
   mass matrix); a flap-lag-torsion result offers every name but ``"ei"``, a torsion result ``"gj"``, the
-  inertias and ``"rpm"``;
+  inertias, ``"pitch_link_stiffness"`` and ``"rpm"``;
 - ``"flap_inertia"``, ``"lag_inertia"``: d omega / d I_i of every station's section inertia about the elastic
   axis (rad/s per mass x length^2), (modes, stations): the rotary inertia of the bending analyses
   (`mykl.rotary`; flatwise sees only ``flap_inertia``, edgewise only ``lag_inertia``), the torsional inertia
   and propeller moment of the torsion analyses;
+- ``"pitch_link_stiffness"``: d omega / d k_p of the pitch link (the root torsional spring,
+  `mykl.Blade.pitch_link_stiffness`), rad/s per (force x length / rad), i.e. per lbf in/rad or per
+  N m/rad, (modes,): ``phi_root^2 / (2 omega)`` for the mode normalised with the whole station mass matrix
+  (`mykl.sensitivity_torsion`), exact; for ``axis="torsion"`` and the flap-lag-torsion ``axis="coupled"``
+  only, and not for a root clamped in pitch (``inf``: give a finite stiffness);
 - ``"hinge_offset"``: d omega / d e, the whole blade moved outboard by ``de`` (rad/s per length), (modes,);
 - ``"rpm"``: d omega / d RPM (rad/s per RPM), (modes,).
 
@@ -52,7 +57,10 @@ if TYPE_CHECKING:  # pragma: no cover
     from .blade import Blade
     from .results import ModalResult
 
-NAMES = ("mass", "ei", "ei_flat", "ei_edge", "gj", "flap_inertia", "lag_inertia", "hinge_offset", "rpm")
+NAMES = ("mass", "ei", "ei_flat", "ei_edge", "gj", "flap_inertia", "lag_inertia", "pitch_link_stiffness",
+         "hinge_offset", "rpm")
+#: the names only the torsion analyses (``axis="torsion"`` and flap-lag-torsion) depend on
+TORSION_ONLY = ("gj", "pitch_link_stiffness")
 #: relative step of the central differences of the matrices (truncation h^2 ~ 1e-10, rounding ~ 1e-15 / h)
 STEP = 1e-5
 
@@ -100,15 +108,17 @@ def sensitivity(result: ModalResult, name: str, step: float = STEP) -> np.ndarra
     result : ModalResult
         A default-convention result of `mykl.solve` (either method: the shapes are the same).
     name : str
-        "mass", "ei" (or "ei_flat" / "ei_edge"), "gj", "flap_inertia", "lag_inertia", "hinge_offset" or "rpm".
+        "mass", "ei" (or "ei_flat" / "ei_edge"), "gj", "flap_inertia", "lag_inertia", "pitch_link_stiffness",
+        "hinge_offset" or "rpm".
     step : float
         Relative step of the central differences of the matrices.
 
     Returns
     -------
     numpy.ndarray
-        (modes, stations) for "mass" and the stiffnesses, (modes,) for "hinge_offset" and "rpm";
-        rad/s per unit of the parameter, in the blade's units; read-only.
+        (modes, stations) for "mass", the section inertias and the stiffnesses, (modes,) for
+        "pitch_link_stiffness", "hinge_offset" and "rpm"; rad/s per unit of the parameter, in the blade's
+        units; read-only.
     """
     if name not in NAMES:
         raise InputError(f"name: unknown parameter {name!r}; use one of {', '.join(map(repr, NAMES))}",
@@ -137,9 +147,10 @@ def _bending(result: ModalResult, name: str, step: float) -> np.ndarray:
     """`sensitivity` of a flatwise, edgewise or coupled flap-lag result."""
     from .eigen import assemble
 
-    if name == "gj":
-        raise InputError(f"name: a {result.axis} bending analysis does not depend on gj; solve with axis='torsion' "
-                         "or axis='coupled' on a blade with torsion properties", field="name", value=name)
+    if name in TORSION_ONLY:
+        raise InputError(f"name: a {result.axis} bending analysis does not depend on {name}; the torsion analyses "
+                         "offer it: solve with axis='torsion', or axis='coupled' on a blade with torsion properties",
+                         field="name", value=name)
     blade = result.blade
     system = assemble(blade, result.rpm, result.axis, result.pitch)
     x = _vectors(result, system)

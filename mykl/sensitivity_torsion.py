@@ -23,8 +23,18 @@ The section inertias ``flap_inertia`` and ``lag_inertia`` (about the elastic axi
 matrices linearly, at their own station only: ``"flap_inertia"`` and ``"lag_inertia"`` are d omega / d I_i
 (rad/s per mass x length^2) for every station, (modes, stations), exact.
 
-The uncoupled torsion analysis depends on ``gj``, the inertias and the rotor speed only (the propeller
-moment ``Omega^2 (I_lag - I_flap) cos 2 theta``): it offers ``"gj"``, the inertias and ``"rpm"``.
+The pitch link, a root torsional spring ``k_p`` (`mykl.Blade.pitch_link_stiffness`, moment per radian), adds
+``k_p phi_root^2`` to the residual energy of both analyses, so
+
+    d(omega^2) / d k_p = phi_root^2 / (q^T M q),      d omega / d k_p = phi_root^2 / (q^T M q) / (2 omega)
+
+exactly (``phi_root`` the mode's twist at the root station): ``"pitch_link_stiffness"``, rad/s per (force x
+length / rad), (modes,). A mode that does not twist the root does not feel the link. A root clamped in pitch
+(``k_p = inf``) has no derivative: an `InputError` (give a finite stiffness).
+
+The uncoupled torsion analysis depends on ``gj``, the inertias, the pitch link and the rotor speed only (the
+propeller moment ``Omega^2 (I_lag - I_flap) cos 2 theta``): it offers ``"gj"``, the inertias,
+``"pitch_link_stiffness"`` and ``"rpm"``.
 """
 
 from __future__ import annotations
@@ -41,8 +51,9 @@ if TYPE_CHECKING:  # pragma: no cover
     from .results import ModalResult
 
 #: the parameters of each analysis (see `mykl.sensitivity.NAMES` for their meaning)
-TORSION_NAMES = ("gj", "flap_inertia", "lag_inertia", "rpm")
-FLT_NAMES = ("mass", "ei_flat", "ei_edge", "gj", "flap_inertia", "lag_inertia", "hinge_offset", "rpm")
+TORSION_NAMES = ("gj", "flap_inertia", "lag_inertia", "pitch_link_stiffness", "rpm")
+FLT_NAMES = ("mass", "ei_flat", "ei_edge", "gj", "flap_inertia", "lag_inertia", "pitch_link_stiffness",
+             "hinge_offset", "rpm")
 INERTIAS = ("flap_inertia", "lag_inertia")
 
 
@@ -60,12 +71,21 @@ def _gj(result: ModalResult, twist: np.ndarray, modal_mass: np.ndarray) -> np.nd
     return out
 
 
+def _pitch_link(result: ModalResult, twist: np.ndarray, modal_mass: np.ndarray) -> np.ndarray:
+    """d(omega^2)/d k_p = phi_root^2 / modal mass, (modes,); refused for a root clamped in pitch."""
+    from .sections import finite_pitch_link
+
+    finite_pitch_link(result.blade, "a derivative with respect to it")
+    return twist[:, 0] ** 2 / modal_mass
+
+
 def torsion_sensitivity(result: ModalResult, name: str) -> np.ndarray:
-    """d omega / dp of an uncoupled torsion result (``axis="torsion"``): "gj", the inertias or "rpm", exact."""
+    """d omega / dp of an uncoupled torsion result (``axis="torsion"``): "gj", the inertias,
+    "pitch_link_stiffness" or "rpm", exact."""
     if name not in TORSION_NAMES:
-        raise InputError(f"name: the uncoupled torsion analysis depends on gj, the section inertias and the rotor "
-                         f"speed only, not on {name!r}; use {', '.join(map(repr, TORSION_NAMES))} (axis='coupled' "
-                         "for the mass and the bending stiffnesses)", field="name", value=name)
+        raise InputError(f"name: the uncoupled torsion analysis depends on gj, the section inertias, the pitch link "
+                         f"and the rotor speed only, not on {name!r}; use {', '.join(map(repr, TORSION_NAMES))} "
+                         "(axis='coupled' for the mass and the bending stiffnesses)", field="name", value=name)
     from .torsion import propeller_stiffness
 
     blade = result.blade
@@ -74,6 +94,8 @@ def torsion_sensitivity(result: ModalResult, name: str) -> np.ndarray:
     modal_mass = np.sum(inertia * phi**2, axis=1)
     if name == "gj":
         return _per_omega(result, _gj(result, phi, modal_mass))
+    if name == "pitch_link_stiffness":
+        return _per_omega(result, _pitch_link(result, phi, modal_mass))
     if name in INERTIAS:  # I enters the inertia I_flap + I_lag and the propeller moment, both linearly
         from .derivation_torsion import numeric_propeller
 
@@ -186,6 +208,8 @@ def flt_sensitivity(result: ModalResult, name: str, step: float) -> np.ndarray:
     modal_mass = _station_forms(blade, result.rpm, result.pitch, q)[1].sum(axis=0)
     if name == "gj":
         return _per_omega(result, _gj(result, q[..., 4], modal_mass))
+    if name == "pitch_link_stiffness":
+        return _per_omega(result, _pitch_link(result, q[..., 4], modal_mass))
     if name == "mass":
         d = _mass(result, q, step)
     elif name in INERTIAS:

@@ -158,3 +158,84 @@ def test_names_each_analysis_does_not_offer_are_refused():
         with pytest.raises(mykl.InputError) as exc:
             mykl.solve(blade, 100.0, axis, modes=2).sensitivity(name)
         assert exc.value.field == "name"
+
+
+# ------------------------------------------------------------------ the pitch link
+SOFT, STIFF = 1e3, 1e6  # against the blade's own torsional stiffness GJ / L = 1e3 (force x length / rad)
+
+
+@pytest.mark.parametrize("axis,method", [("torsion", "transfer"), ("torsion", "eigen"), ("coupled", None)])
+@pytest.mark.parametrize("link", [SOFT, STIFF], ids=["soft-link", "stiff-link"])
+def test_pitch_link_sensitivity_matches_finite_differences(axis, method, link):
+    """d omega / d k_p = phi_root^2 / (2 omega q^T M q) against central differences of mykl.solve in k_p, with
+    the module's step and tolerance (a soft link, which the first torsion mode leans on, and a stiff one, which
+    it barely feels: the derivatives are 1e5 times smaller, the rounding term of the tolerance shrinks with 1/k_p)."""
+    blade = _tapered(16).replace(pitch_link_stiffness=link)
+    rpm, pitch = 400.0, 8.0
+    r = mykl.solve(blade, rpm, axis, modes=5, pitch=pitch, method=method)
+    d = r.sensitivity("pitch_link_stiffness")
+    assert d.shape == (5,) and not d.flags.writeable and np.all(d >= 0)  # a stiffer link never lowers a mode
+    plus, minus = (mykl.solve(blade.replace(pitch_link_stiffness=link * (1 + s * H)), rpm, axis, modes=5,
+                              pitch=pitch, method=method).omega for s in (1, -1))
+    _close(d, (plus - minus) / (2 * H * link), np.abs(d), 1e-13 * r.omega / (H * link))
+    k = r.character.index("torsion")  # the first torsion mode moves the root most
+    assert d[k] == np.max(d[: k + 1])
+
+
+@pytest.mark.parametrize("axis,method", [("torsion", "transfer"), ("torsion", "eigen"), ("coupled", None)])
+def test_pitch_link_sensitivity_of_a_rigid_blade_on_its_link_is_the_single_dof_closed_form(axis, method):
+    """A blade rigid in torsion of polar inertia I on a spring k_p at rest: omega = sqrt(k_p / I) and
+    d omega / d k_p = 1 / (2 sqrt(k_p I)). The lumped blade's finite GJ lowers both at first order in the
+    flexibility ratio k_p L / GJ (the error falls 100-fold for a 100-fold stiffer GJ), so the relative error is
+    bounded by that ratio."""
+    k_p = 50.0
+    errors = []
+    for ratio in (1e6, 1e8):  # GJ / (k_p L)
+        b = Blade.uniform(L, M, EI, ei_edge=30 * EI, segments=8, gj=ratio * k_p * L, flap_inertia=I_F,
+                          lag_inertia=I_L, pitch_link_stiffness=k_p)
+        inertia = float(np.sum(b.flap_inertia + b.lag_inertia))  # every station, the root's too, turns with it
+        r = mykl.solve(b, 0.0, axis, modes=3, method=method)
+        k = r.character.index("torsion") if axis == "coupled" else 0
+        assert abs(r.omega[k] / math.sqrt(k_p / inertia) - 1) < 1 / ratio
+        errors.append(abs(r.sensitivity("pitch_link_stiffness")[k] * 2 * math.sqrt(k_p * inertia) - 1))
+        assert errors[-1] < 1 / ratio
+    assert 50 < errors[0] / errors[1] < 200  # first order in the flexibility
+
+
+def test_pitch_link_sensitivity_units_euler_theorem_and_si():
+    """At rest omega^2 is homogeneous of degree 1 in all the stiffnesses, the pitch link's included, so
+    sum_j GJ_j d omega / d GJ_j + k_p d omega / d k_p = omega / 2 (the link's term carries the units of a
+    stiffness); and the same blade in SI has the derivative per N m/rad: the inch-pound one over the factor
+    of (lbf in) to (N m)."""
+    from mykl.units import IPS_TO_SI
+
+    for axis in ("torsion", "coupled"):
+        blade = _uniform(20, e=0.0).replace(pitch_link_stiffness=2e3)
+        r = mykl.solve(blade, 0.0, axis, modes=4)
+        link = blade.pitch_link_stiffness * r.sensitivity("pitch_link_stiffness")
+        stiff = np.sum(blade.gj * r.sensitivity("gj"), axis=1)
+        if axis == "coupled":
+            stiff = stiff + sum(np.sum(getattr(blade, f) * r.sensitivity(f), axis=1) for f in ("ei_flat", "ei_edge"))
+        twisting = np.array([c == "torsion" for c in r.character]) if axis == "coupled" else np.ones(4, bool)
+        assert twisting.any() and np.all(link[twisting] > 1e-3 * r.omega[twisting])  # the link's share counts
+        np.testing.assert_allclose(stiff + link, r.omega / 2, rtol=1e-12 if axis == "torsion" else 1e-9)
+        si = mykl.solve(blade.to_units("si"), 0.0, axis, modes=4)
+        np.testing.assert_allclose(si.omega, r.omega, rtol=1e-12)
+        expected = r.sensitivity("pitch_link_stiffness") / (IPS_TO_SI["force"] * IPS_TO_SI["length"])
+        np.testing.assert_allclose(si.sensitivity("pitch_link_stiffness"), expected, rtol=1e-10,
+                                   atol=1e-12 * np.max(expected))  # the bending modes' rounding zeros
+
+
+def test_pitch_link_sensitivity_refused_when_clamped_or_in_a_bending_analysis():
+    clamped = mykl.solve(_uniform(8), 100.0, "torsion", modes=2)
+    with pytest.raises(mykl.InputError, match="finite pitch_link_stiffness") as exc:
+        clamped.sensitivity("pitch_link_stiffness")
+    assert exc.value.field == "pitch_link_stiffness"
+    with pytest.raises(mykl.InputError) as exc:
+        mykl.solve(_uniform(8), 100.0, "coupled", modes=3).sensitivity("pitch_link_stiffness")
+    assert exc.value.field == "pitch_link_stiffness"
+    bare = Blade.uniform(L, M, EI, ei_edge=30 * EI, segments=8, pitch_link_stiffness=1e3)  # no torsion properties
+    for blade, axis in ((mykl.h3(), "flatwise"), (mykl.h3(), "edgewise"), (mykl.h3(), "coupled"), (bare, "coupled")):
+        with pytest.raises(mykl.InputError, match="axis='torsion'") as exc:
+            mykl.solve(blade, 100.0, axis, modes=2).sensitivity("pitch_link_stiffness")
+        assert exc.value.field == "name"
