@@ -46,16 +46,16 @@ from .refinement import ConvergenceStudy, convergence
 from .response import Response, respond
 from .results import ModalResult, ModeShapes
 from .solver import solve
-from .stiffness_regions import Region
+from .stiffness_regions import PitchLink, Region
 from .tables import Table
 
 __version__ = "0.1.0"
 
 __all__ = ["Blade", "BladeError", "ConvergenceStudy", "DEFAULT_MODES", "DEFAULT_OPTIONS", "DampedModes", "FanResult",
-           "GroundResonance", "HubLoads", "InputError", "ModalResult", "ModeShapes", "PlacementResult", "Region",
-           "Response", "RootLoads", "SolverOptions", "Table", "Target", "airloads", "convergence", "damped_modes",
-           "fan", "fans", "fem", "ground_resonance", "h3", "h3r", "hub_loads", "load", "place", "refinement",
-           "resolve", "respond", "solve", "solver", "__version__"]
+           "GroundResonance", "HubLoads", "InputError", "ModalResult", "ModeShapes", "PitchLink", "PlacementResult",
+           "Region", "Response", "RootLoads", "SolverOptions", "Table", "Target", "airloads", "convergence",
+           "damped_modes", "fan", "fans", "fem", "ground_resonance", "h3", "h3r", "hub_loads", "load", "place",
+           "refinement", "resolve", "respond", "solve", "solver", "__version__"]
 
 
 class _MovedModule(_types.ModuleType):

@@ -26,6 +26,15 @@ curvature squared, for torsion its twist rate squared) raises its frequency most
 made smooth by writing ``s_r = 1 + u_r - d_r`` with ``u_r, d_r >= 0`` (at the optimum one of them
 is 0), with the gradients ``d omega / d s_r = sum_{j in r} p_j d omega / d p_j`` of
 `mykl.stiffness_regions`.
+
+The pitch link too: a `mykl.PitchLink` in ``stiffness`` (beside the regions) scales the root torsional spring
+``k_p`` (`mykl.Blade.pitch_link_stiffness`) by a factor within its bounds, at the same cost per unit factor
+change, with ``d omega / d s = k_p d omega / d k_p``; the first torsion frequency depends on it most. It acts in
+the torsion analyses only (``axis="torsion"`` and flap-lag-torsion).
+
+    >>> p = mykl.place(blade, 300, [mykl.Target(mode=1, per_rev=4)], axis="torsion",
+    ...                stiffness=[mykl.PitchLink(bounds=(0.25, 4.0))])
+    >>> p.pitch_link_factor, p.tuned.pitch_link_stiffness
 """
 
 from __future__ import annotations
@@ -40,7 +49,7 @@ import numpy as np
 from .blade import Blade, resolve
 from .checks import RPM_TO_RAD_S, check_choice, check_indices, check_positive, speed_of
 from .errors import InputError
-from .stiffness_regions import Region, ResolvedRegion, factor_gradient, resolve_regions, scaled
+from .stiffness_regions import PitchLink, Region, ResolvedRegion, factor_gradient, resolve_regions, scaled
 from .units import label
 
 
@@ -69,12 +78,19 @@ class PlacementResult:
     omega_after: np.ndarray
     success: bool
     message: str
-    regions: tuple[Region, ...] = ()
+    regions: tuple[Region | PitchLink, ...] = ()
     stiffness_factors: np.ndarray = field(default_factory=lambda: np.ones(0))
 
     @property
     def total_added_mass(self) -> float:
         return float(self.added_mass.sum())
+
+    @property
+    def pitch_link_factor(self) -> float:
+        """The factor on the pitch-link stiffness (1.0 unless a `PitchLink` was a design variable); the tuned
+        blade's ``pitch_link_stiffness`` is this times the blade's."""
+        return next((float(s) for g, s in zip(self.regions, self.stiffness_factors) if isinstance(g, PitchLink)),
+                    1.0)
 
     @property
     def per_rev_before(self) -> np.ndarray:
@@ -128,7 +144,9 @@ class PlacementResult:
         return ax
 
 
-def _where(region: Region) -> str:
+def _where(region: Region | PitchLink) -> str:
+    if isinstance(region, PitchLink):
+        return "root"
     if region.stations is not None:
         return f"stations {region.stations[0]}-{region.stations[1]}"
     return f"r {region.radius[0]:g}-{region.radius[1]:g}"
@@ -256,7 +274,8 @@ def _solve_sides(model: _Model, tg: tuple[Target, ...], Om: float, cap: float, c
 
 
 def place(blade: Blade | str, rpm: float | None, targets, stations: Sequence[int] | None = None,
-          axis: str = "flatwise", max_mass: float | None = None, stiffness: Sequence[Region] | Region | None = None,
+          axis: str = "flatwise", max_mass: float | None = None,
+          stiffness: Sequence[Region | PitchLink] | Region | PitchLink | None = None,
           stiffness_cost: float | None = None) -> PlacementResult:
     """The least added station mass (and stiffness change) that meets the frequency ``targets`` (module text).
 
@@ -267,14 +286,16 @@ def place(blade: Blade | str, rpm: float | None, targets, stations: Sequence[int
     targets : Target or sequence of Target (or dicts with its fields).
     stations : indices (root first) where tuning mass may be added; default every station outboard of
         the root, or none when ``stiffness`` is given (then give them to combine mass and stiffness).
-    axis : "flatwise", "edgewise", "coupled" or "torsion" (stiffness regions on "gj" only: torsion does not
-        depend on the station masses).
+    axis : "flatwise", "edgewise", "coupled" or "torsion" (stiffness regions on "gj" and the pitch link only:
+        torsion does not depend on the station masses).
     max_mass : float, optional
         Upper bound of the mass added at any one station (mass units); default the blade's total mass.
-    stiffness : Region or sequence of Region, optional
+    stiffness : Region, PitchLink or a sequence of them, optional
         Regions whose stiffness (``fields``: "ei_flat", "ei_edge", "gj" as the analysis sees them) one
-        factor per region scales, within the region's ``bounds``; the factors are reported as
-        ``stiffness_factors``.
+        factor per region scales, within the region's ``bounds``; and at most one `PitchLink`, whose factor
+        within its ``bounds`` scales the blade's (finite) ``pitch_link_stiffness`` (``axis="torsion"`` and
+        flap-lag-torsion only). The factors are reported as ``stiffness_factors``, in the order given (the
+        link's also as ``pitch_link_factor``).
     stiffness_cost : float, optional
         Cost of a unit change of a factor (``|s - 1| = 1``, a doubling), in mass units, against the added
         mass; default the blade's total mass. With stiffness only, the sum of ``|s_r - 1|`` is minimised
@@ -283,8 +304,8 @@ def place(blade: Blade | str, rpm: float | None, targets, stations: Sequence[int
     Returns
     -------
     PlacementResult
-        ``added_mass`` per station, ``stiffness_factors`` per region, the tuned blade and the frequencies
-        before and after (solved again on the tuned blade).
+        ``added_mass`` per station, ``stiffness_factors`` per region (and pitch link), the tuned blade and
+        the frequencies before and after (solved again on the tuned blade).
     """
     from .solver import solve
 
@@ -296,7 +317,8 @@ def place(blade: Blade | str, rpm: float | None, targets, stations: Sequence[int
     regions = () if stiffness is None else resolve_regions(blade, stiffness, kind)
     if axis == "torsion" and (not regions or stations is not None):
         raise InputError("stations: the uncoupled torsion analysis does not depend on the station masses; give "
-                         "stiffness=[mykl.Region(..., fields=('gj',))] and no stations (or axis='coupled')",
+                         "stiffness=[mykl.Region(..., fields=('gj',))] and/or mykl.PitchLink(bounds=...) and no "
+                         "stations (or axis='coupled')",
                          field="stations" if stations is not None else "stiffness", value=stations)
     st = _stations(blade, stations, regions)
     Om = rpm * RPM_TO_RAD_S

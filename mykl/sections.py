@@ -52,14 +52,14 @@ def pitch_link(value: Any) -> float:
     return float(value)
 
 
-def finite_pitch_link(blade: Any, purpose: str) -> float:
-    """The blade's pitch-link stiffness, refused when the root is clamped in pitch (``inf``): ``purpose`` (a
-    derivative, a scaling) is not defined for an infinite stiffness."""
+def finite_pitch_link(blade: Any, why: str) -> float:
+    """The blade's pitch-link stiffness, refused when the root is clamped in pitch (``inf``); ``why`` says what
+    an infinite stiffness does not allow."""
     k_p = float(blade.pitch_link_stiffness)
     if not np.isfinite(k_p):
-        raise BladeError(f"pitch_link_stiffness: the blade is clamped in pitch (inf), and {purpose} of an infinite "
-                         "stiffness is not defined; give the blade a finite pitch_link_stiffness (moment per radian), "
-                         "e.g. blade.replace(pitch_link_stiffness=...)", field="pitch_link_stiffness", value=k_p)
+        raise BladeError(f"pitch_link_stiffness: the blade is clamped in pitch (inf): {why}; give the blade a finite "
+                         "pitch_link_stiffness (moment per radian), e.g. blade.replace(pitch_link_stiffness=...)",
+                         field="pitch_link_stiffness", value=k_p)
     return k_p
 
 

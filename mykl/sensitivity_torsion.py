@@ -75,7 +75,7 @@ def _pitch_link(result: ModalResult, twist: np.ndarray, modal_mass: np.ndarray) 
     """d(omega^2)/d k_p = phi_root^2 / modal mass, (modes,); refused for a root clamped in pitch."""
     from .sections import finite_pitch_link
 
-    finite_pitch_link(result.blade, "a derivative with respect to it")
+    finite_pitch_link(result.blade, "a derivative with respect to an infinite stiffness is not defined")
     return twist[:, 0] ** 2 / modal_mass
 
 

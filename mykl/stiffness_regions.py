@@ -8,12 +8,18 @@ frequency by (chain rule on `mykl.sensitivity`)
     d omega / d s = sum_{j in region} p_j^0 d omega / d p_j,
 
 ``p_j^0`` the blade's own stiffness (the tuned blade has ``s p_j^0``).
+
+A `PitchLink` is the pitch link (the root torsional spring ``k_p``, `mykl.Blade.pitch_link_stiffness`) as
+one more such design variable: its factor scales ``k_p``, and ``d omega / d s = k_p^0 d omega / d k_p``
+(``"pitch_link_stiffness"`` of `mykl.sensitivity_torsion`). It acts in the torsion analyses only
+(``axis="torsion"`` and flap-lag-torsion), and only on a blade with a finite link.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
@@ -23,6 +29,9 @@ from .errors import InputError
 #: the stiffness fields each analysis sees
 FIELDS = {"flatwise": ("ei_flat",), "edgewise": ("ei_edge",), "coupled": ("ei_flat", "ei_edge"),
           "flt": ("ei_flat", "ei_edge", "gj"), "torsion": ("gj",)}
+#: the field a `PitchLink` scales, and the analyses in which it acts
+LINK = "pitch_link_stiffness"
+LINK_KINDS = ("flt", "torsion")
 
 
 @dataclass(frozen=True)
@@ -50,11 +59,29 @@ class Region:
 
 
 @dataclass(frozen=True)
+class PitchLink:
+    """The pitch-link stiffness (`mykl.Blade.pitch_link_stiffness`, the root torsional spring) scaled by one
+    factor within ``bounds``, as a `Region` scales its segments' stiffness (see the module text).
+
+    Parameters
+    ----------
+    bounds : (float, float)
+        Lowest and highest factor, ``0 < low <= 1 <= high`` (1 is the blade's own link); the tuned blade's
+        link is ``factor * pitch_link_stiffness`` (force x length / rad). For ``axis="torsion"`` and the
+        flap-lag-torsion ``axis="coupled"``, on a blade with a finite link.
+    """
+
+    bounds: tuple[float, float] = (0.5, 2.0)
+    #: the stiffness field the factor scales (as `Region.fields`)
+    fields: ClassVar[tuple[str, ...]] = (LINK,)
+
+
+@dataclass(frozen=True)
 class ResolvedRegion:
     """A checked region: its segments (station indices, root first), fields and factor bounds."""
 
-    region: Region
-    segments: np.ndarray
+    region: Region | PitchLink
+    segments: np.ndarray  # empty for the pitch link
     fields: tuple[str, ...]
     low: float
     high: float
@@ -91,38 +118,71 @@ def _segments(blade: Blade, region: Region, where: str) -> np.ndarray:
     return inside
 
 
+def _bounds(where: str, bounds) -> tuple[float, float]:
+    low, high = _pair(f"{where}.bounds", bounds, float)
+    if not (0 < low <= 1 <= high < math.inf):
+        raise InputError(f"{where}.bounds: {bounds}; give finite factors 0 < low <= 1 <= high",
+                         field="stiffness", value=bounds)
+    return low, high
+
+
+def _link(blade: Blade, link: PitchLink, kind: str, where: str) -> ResolvedRegion:
+    """A checked `PitchLink`: an analysis in which the link acts, a finite link, bounds."""
+    from .sections import finite_pitch_link
+
+    if kind not in LINK_KINDS:
+        raise InputError(f"{where}: the pitch link (pitch_link_stiffness) acts only in the torsion analyses; give "
+                         "PitchLink with axis='torsion', or axis='coupled' on a blade with torsion properties",
+                         field="stiffness", value=link)
+    finite_pitch_link(blade, "a factor on an infinite stiffness changes nothing")
+    low, high = _bounds(where, link.bounds)
+    return ResolvedRegion(region=link, segments=np.zeros(0, dtype=int), fields=(LINK,), low=low, high=high)
+
+
+def _region(blade: Blade, region, kind: str, where: str) -> ResolvedRegion:
+    if isinstance(region, PitchLink):
+        return _link(blade, region, kind, where)
+    if not isinstance(region, Region):
+        raise InputError(f"{where}: give mykl.Region(stations=(first, last) or radius=(r0, r1), fields=..., "
+                         "bounds=(low, high)) or mykl.PitchLink(bounds=(low, high))", field="stiffness", value=region)
+    segments = _segments(blade, region, where)
+    fields = tuple(region.fields)
+    if not fields or any(f not in FIELDS[kind] for f in fields):
+        raise InputError(f"{where}.fields: {fields!r}; this analysis sees {', '.join(map(repr, FIELDS[kind]))}",
+                         field="stiffness", value=fields)
+    low, high = _bounds(where, region.bounds)
+    return ResolvedRegion(region=region, segments=segments, fields=fields, low=low, high=high)
+
+
 def resolve_regions(blade: Blade, regions, kind: str) -> tuple[ResolvedRegion, ...]:
-    """Check ``regions`` (a Region or a sequence of them) for ``blade`` under an analysis ``kind`` (`FIELDS`)."""
+    """Check ``regions`` (a Region or PitchLink, or a sequence of them) for ``blade`` under an analysis ``kind``
+    (`FIELDS`)."""
     out: list[ResolvedRegion] = []
-    items = [regions] if isinstance(regions, Region) else list(regions)
+    items = list(regions) if isinstance(regions, (list, tuple)) else [regions]
     taken: dict[str, set[int]] = {}
     for k, region in enumerate(items):
         where = f"stiffness[{k}]"
-        if not isinstance(region, Region):
-            raise InputError(f"{where}: give mykl.Region(stations=(first, last) or radius=(r0, r1), fields=..., "
-                             "bounds=(low, high))", field="stiffness", value=region)
-        segments = _segments(blade, region, where)
-        fields = tuple(region.fields)
-        if not fields or any(f not in FIELDS[kind] for f in fields):
-            raise InputError(f"{where}.fields: {fields!r}; this analysis sees {', '.join(map(repr, FIELDS[kind]))}",
-                             field="stiffness", value=fields)
-        low, high = _pair(f"{where}.bounds", region.bounds, float)
-        if not (0 < low <= 1 <= high < math.inf):
-            raise InputError(f"{where}.bounds: {region.bounds}; give finite factors 0 < low <= 1 <= high",
-                             field="stiffness", value=region.bounds)
-        for f in fields:
-            if taken.setdefault(f, set()) & set(segments.tolist()):
-                raise InputError(f"{where}: overlaps another region in {f}; give each segment one factor",
-                                 field="stiffness", value=region)
-            taken[f] |= set(segments.tolist())
-        out.append(ResolvedRegion(region=region, segments=segments, fields=fields, low=low, high=high))
+        reg = _region(blade, region, kind, where)
+        cells = set(reg.segments.tolist()) if reg.segments.size else {0}  # the link: one cell
+        for f in reg.fields:
+            if taken.setdefault(f, set()) & cells:
+                raise InputError(f"{where}: a second PitchLink; the blade has one pitch link, give it one factor"
+                                 if f == LINK else f"{where}: overlaps another region in {f}; give each segment one "
+                                 "factor", field="stiffness", value=region)
+            taken[f] |= cells
+        out.append(reg)
     return tuple(out)
 
 
-def scaled(blade: Blade, regions: tuple[ResolvedRegion, ...], factors: np.ndarray) -> dict[str, np.ndarray]:
-    """The stiffness arrays of ``blade`` with each region's fields scaled by its factor (changes for replace)."""
-    changes: dict[str, np.ndarray] = {}
+def scaled(blade: Blade, regions: tuple[ResolvedRegion, ...], factors: np.ndarray
+           ) -> dict[str, np.ndarray | float]:
+    """The stiffness arrays of ``blade`` with each region's fields scaled by its factor, and the pitch link's
+    stiffness scaled by its own (changes for replace)."""
+    changes: dict[str, np.ndarray | float] = {}
     for reg, s in zip(regions, factors):
+        if isinstance(reg.region, PitchLink):
+            changes[LINK] = float(blade.pitch_link_stiffness * s)
+            continue
         for f in reg.fields:
             values = changes.setdefault(f, np.array(getattr(blade, f), dtype=float))
             values[reg.segments] *= s
@@ -132,9 +192,13 @@ def scaled(blade: Blade, regions: tuple[ResolvedRegion, ...], factors: np.ndarra
 def factor_gradient(blade: Blade, regions: tuple[ResolvedRegion, ...], sensitivities: dict[str, np.ndarray]
                     ) -> np.ndarray:
     """d omega / d s of every mode and region, (modes, regions), from ``sensitivities[field]`` (modes, stations)
-    of the tuned blade: ``sum_j p_j^0 d omega / d p_j`` over the region's segments and fields."""
+    of the tuned blade: ``sum_j p_j^0 d omega / d p_j`` over the region's segments and fields (the pitch link:
+    ``k_p^0 d omega / d k_p``, its sensitivity (modes,))."""
     cols = []
     for reg in regions:
+        if isinstance(reg.region, PitchLink):
+            cols.append(sensitivities[LINK] * blade.pitch_link_stiffness)
+            continue
         cols.append(sum(sensitivities[f][:, reg.segments] @ np.asarray(getattr(blade, f), dtype=float)[reg.segments]
                         for f in reg.fields))
     return np.stack(cols, axis=1)

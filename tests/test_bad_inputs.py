@@ -39,7 +39,9 @@ def names() -> dict:
     fr = mykl.fan(h3, rpm=[0.0, 100.0, 200.0], axis="flatwise", modes=2, progress=False)
     ns = {"mykl": mykl, "np": np, "math": math, "Blade": Blade, "h3": h3, "u": Blade.uniform(1.0, 1.0, 1.0, segments=4),
           "fr": fr, "fem": mykl.fem, "checks": mykl.checks, "valid_toml": dumps(h3, ".toml"),
-          "valid_csv": dumps(h3, ".csv"), "family": lambda n: Blade.uniform(1.0, 1.0, 1.0, segments=n)}
+          "valid_csv": dumps(h3, ".csv"), "family": lambda n: Blade.uniform(1.0, 1.0, 1.0, segments=n),
+          "tl": Blade.uniform(10.0, segments=4, mass_per_length=1.0, ei_flat=1e3, ei_edge=1e4, gj=1e2,
+                              flap_inertia=0.01, lag_inertia=0.1, pitch_link_stiffness=10.0)}
     return ns
 
 

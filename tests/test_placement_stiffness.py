@@ -149,3 +149,80 @@ def test_chapter_12_stiffening_estimate_is_first_order_in_the_factor():
     assert _stiffening_estimate() == pytest.approx(base + STIFFENING * (plus - minus) / (2 * h), rel=1e-9)
     exact = mykl.solve(_stiffened(blade, REGION, 1 + STIFFENING), 203.0, "flatwise", modes=3).per_rev[2]
     assert 0 < _stiffening_estimate() - exact < STIFFENING**2 * abs(base)  # concave in s: the estimate is high
+
+
+# ------------------------------------------------------------------ the pitch link as a design variable
+LINK = 1e3  # against the blade's own torsional stiffness GJ / L = 1e3 lbf in/rad: the first torsion mode leans on it
+
+
+def _with_link(blade, s):
+    return blade.replace(pitch_link_stiffness=s * blade.pitch_link_stiffness)
+
+
+@pytest.mark.parametrize("axis,per_rev,margin", [("torsion", 1.1, 0.03), ("coupled", 0.6, 0.05)],
+                         ids=["torsion", "flap-lag-torsion"])
+def test_first_torsion_mode_moved_out_of_a_band_by_the_pitch_link_alone(axis, per_rev, margin):
+    """The link's factor is the least one that moves the first torsion mode out of the band: omega increases with
+    the link, so on each side the factor that puts the mode on the band edge is a root of omega(s) - edge (brentq on
+    mykl.solve), and the optimum is the nearer of them to 1. Tolerance: the optimiser's constraint holds to 1e-8 of
+    the edge, and d ln omega / d ln s is 0.07 (torsion) to 0.13 (flap-lag-torsion) here, so the factor is good to
+    ~1.5e-7; 1e-6."""
+    blade = _torsion_blade().replace(pitch_link_stiffness=LINK)
+    rpm = 300.0
+    r = mykl.solve(blade, rpm, axis, modes=4)
+    k = r.character.index("torsion") if axis == "coupled" else 0
+    assert abs(r.per_rev[k] / per_rev - 1) < margin  # it starts inside the band
+    p = mykl.place(blade, rpm, [mykl.Target(mode=k + 1, per_rev=per_rev, margin=margin)], axis=axis,
+                   stiffness=[mykl.PitchLink(bounds=(0.25, 4.0))])
+    s = p.pitch_link_factor
+    assert s == p.stiffness_factors[0] and p.total_added_mass == 0 and not p.stiffness_factors.flags.writeable
+    assert p.tuned.pitch_link_stiffness == pytest.approx(s * LINK, rel=1e-15)
+    again = mykl.solve(_with_link(blade, s), rpm, axis, modes=4).per_rev[k]  # independent: the hand-built blade
+    assert abs(again / per_rev - 1) >= margin - 1e-8
+
+    def off_edge(f, side):
+        return mykl.solve(_with_link(blade, f), rpm, axis, modes=4).per_rev[k] - per_rev * (1 + side * margin)
+
+    up, down = brentq(off_edge, 1.0, 4.0, args=(1,), xtol=1e-12), brentq(off_edge, 0.25, 1.0, args=(-1,), xtol=1e-12)
+    least = min((up, down), key=lambda f: abs(f - 1))
+    assert s == pytest.approx(least, rel=1e-6), (s, up, down)
+    assert "pitch_link_stiffness x" in repr(p) and "(root)" in repr(p)
+    assert f"pitch_link_stiffness x {s:.3g}" in p.plot(rpm=[0.0, 300.0]).get_title()
+
+
+def test_pitch_link_and_region_gradients_match_finite_differences():
+    """d omega / d s of the link's factor, k_p d omega / d k_p, and a GJ region's beside it, against central
+    differences of mykl.solve on the tuned blade (the module's tolerance, see its text)."""
+    blade = _torsion_blade().replace(pitch_link_stiffness=LINK)
+    for axis, kind in (("torsion", "torsion"), ("coupled", "flt")):
+        regions = resolve_regions(blade, [mykl.Region(stations=(2, 6), fields=("gj",)), mykl.PitchLink()], kind)
+        model = _Model(blade, 300.0, axis, np.zeros(0, dtype=int), 4, regions)
+        x = np.array([0.3, 0.0, 0.0, 0.4])  # s = 1.3 on the region and 0.6 on the link
+        w, jac = model(x)
+        assert jac.shape == (4, 4)
+        h = 1e-5
+        for k in range(x.size):
+            plus, minus = x.copy(), x.copy()
+            plus[k] += h * 0.5
+            minus[k] -= h * 0.5
+            fd = (mykl.solve(model.tuned(plus), 300.0, axis, modes=4).omega
+                  - mykl.solve(model.tuned(minus), 300.0, axis, modes=4).omega) / h
+            tol = 1e-6 * np.max(np.abs(jac), axis=1) + 1e-13 * w / h
+            assert np.all(np.abs(jac[:, k] - fd) <= tol), (axis, k, jac[:, k], fd)
+    assert model.tuned(x).pitch_link_stiffness == pytest.approx(0.6 * LINK, rel=1e-15)
+    assert blade.pitch_link_stiffness == LINK  # the user's blade is not changed
+
+
+def test_a_pitch_link_factor_is_refused_where_the_link_does_not_act():
+    for blade, axis in ((mykl.h3(), "flatwise"), (mykl.h3(), "coupled"),
+                        (_torsion_blade().replace(pitch_link_stiffness=LINK), "edgewise")):
+        with pytest.raises(mykl.InputError, match="pitch_link_stiffness") as exc:
+            mykl.place(blade, 203.0, [mykl.Target(mode=1, per_rev=5)], axis=axis, stiffness=[mykl.PitchLink()])
+        assert exc.value.field == "stiffness"
+    with pytest.raises(mykl.InputError, match="finite pitch_link_stiffness") as exc:  # clamped in pitch
+        mykl.place(_torsion_blade(), 300.0, [mykl.Target(mode=1, per_rev=1.3)], axis="torsion",
+                   stiffness=mykl.PitchLink())
+    assert exc.value.field == "pitch_link_stiffness"
+    p = mykl.place(mykl.h3(), 203.0, [mykl.Target(mode=3, per_rev=5, margin=MARGIN)],
+                   stiffness=[mykl.Region(stations=(12, 19), bounds=(1.0, 6.0))])
+    assert p.pitch_link_factor == 1.0  # not a design variable: the blade's own
