@@ -32,8 +32,8 @@ The pitch link too: a `mykl.PitchLink` in ``stiffness`` (beside the regions) sca
 change, with ``d omega / d s = k_p d omega / d k_p``; the first torsion frequency depends on it most. It acts in
 the torsion analyses only (``axis="torsion"`` and flap-lag-torsion).
 
-    >>> p = mykl.place(blade, 300, [mykl.Target(mode=1, per_rev=4)], axis="torsion",
-    ...                stiffness=[mykl.PitchLink(bounds=(0.25, 4.0))])
+    >>> p = mykl.place(blade, 300, [mykl.Target(mode=1, per_rev=1.1, margin=0.03)], axis="torsion",
+    ...                stiffness=[mykl.PitchLink(bounds=(0.25, 4.0))])  # a blade with gj and a finite link
     >>> p.pitch_link_factor, p.tuned.pitch_link_stiffness
 """
 
