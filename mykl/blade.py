@@ -103,7 +103,8 @@ class Blade:
     cg_offset : chordwise elastic-axis-to-centre-of-mass distance of each station (length),
         positive toward the leading edge; default ``None`` (zero).
     pitch_link_stiffness : root torsional spring of the pitch link (force x length per radian),
-        > 0; default ``inf`` (clamped in pitch).
+        > 0; default ``inf`` (clamped in pitch). A design variable of the torsion analyses when finite:
+        ``ModalResult.sensitivity("pitch_link_stiffness")`` and `mykl.PitchLink` in `mykl.place`.
     flap_spring, lag_spring : rotational spring at the root, moment per radian (force*length/rad),
         >= 0 or ``math.inf``; None (default) is no spring: a moment-free hinge, or the clamp of a
         hingeless root. See `mykl.root`.
