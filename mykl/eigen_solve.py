@@ -81,6 +81,8 @@ def _condensed(K_bb: np.ndarray, K_ba: np.ndarray, per_station: int) -> np.ndarr
     nb = K_bb.shape[0]
     if nb == 0:
         return np.zeros(K_ba.shape)
+    if nb == 1:  # LAPACK's ptsv takes no empty off-diagonal
+        return np.linalg.solve(K_bb, K_ba)
     u = min(2 * per_station - 1, nb - 1)
     if u <= 1:
         _, _, R, info = lapack.dptsv(np.diagonal(K_bb), np.diagonal(K_bb, 1), K_ba)

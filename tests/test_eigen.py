@@ -219,3 +219,17 @@ def test_root_springs_same_roots_and_shapes(axis, spring):
 def test_outboard_lag_hinge_same_roots_and_shapes(axis):
     blade = mykl.h3().replace(lag_hinge_offset=float(mykl.h3().radius[1]))
     _same_modes(blade, 203.0, axis, modes=5)
+
+
+@pytest.mark.parametrize("axis", ["flatwise", "coupled"])
+@pytest.mark.parametrize("bare", [1, 3])
+def test_a_single_slope_without_inertia_is_condensed(axis, bare):
+    """Rotary inertia at every station but one: that one slope is the only massless unknown, condensed
+    by itself (a 1 x 1 banded system), and both paths give the same roots and shapes."""
+    n = 5
+    inertia = np.full(n, 0.1)
+    inertia[bare] = 0.0
+    blade = mykl.Blade(radius=np.linspace(0.0, 5.0, n), mass=np.full(n, 2.0), ei_flat=np.full(n, 4e4),
+                       ei_edge=np.full(n, 2e5), units="si", flap_inertia=inertia, lag_inertia=np.full(n, 0.1),
+                       twist=np.linspace(0.0, 20.0, n))
+    _same_modes(blade, 100.0, axis, modes=4)

@@ -69,3 +69,16 @@ def test_the_eigen_method_refuses_what_the_transfer_search_refuses():
     with pytest.raises(mykl.InputError) as info:
         mykl.solve(_uniform(5), 0, axis="torsion", method="eigen", pitch=float("nan"))
     assert info.value.field == "pitch"
+
+
+def test_a_single_station_without_torsional_inertia_is_condensed():
+    """One station carries no torsional inertia: its twist is the only massless unknown, condensed by itself
+    (a 1 x 1 banded system); the roots and twists are the transfer search's."""
+    b = _uniform(4)
+    b = b.replace(flap_inertia=np.r_[b.flap_inertia[:2], 0.0, b.flap_inertia[3:]],
+                  lag_inertia=np.r_[b.lag_inertia[:2], 0.0, b.lag_inertia[3:]])
+    tm = mykl.solve(b, 200.0, axis="torsion", modes=3)
+    ei = mykl.solve(b, 200.0, axis="torsion", modes=3, method="eigen")
+    assert ei.search == "eigen"
+    np.testing.assert_allclose(ei.omega, tm.omega, rtol=1e-10)
+    np.testing.assert_allclose(ei.shapes.twist, tm.shapes.twist, rtol=0, atol=1e-8)
