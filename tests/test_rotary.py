@@ -240,6 +240,32 @@ def test_fem_lumped_is_the_myklestad_model_with_rotary_inertia(axis, twist):
         np.testing.assert_allclose(f.omega, m.omega, rtol=tol)
 
 
+@pytest.mark.parametrize("root", ["hinged", "hingeless"])
+def test_fem_lumped_with_a_rank_one_station_inertia(root):
+    """A twisted blade with one station's lag inertia zero: that station's rotary mass, turned to the flatwise
+    and edgewise slopes, is of rank one (both slopes carry mass, one combination none). The FE's mass on its
+    mass dofs is then singular and has no Cholesky factor; the inverse problem is taken on the principal
+    coordinates that carry inertia, and gives mykl's lumped model (at rest: exact, to rounding), including
+    the count of its modes."""
+    import mykl.fem as fem
+
+    lag = np.full(15, 0.3)
+    lag[7] = 0.0
+    blade = _blade(root, 30.0, lag_inertia=lag)
+    f = fem.solve(blade, 0.0, "coupled", modes=6, mass="lumped", elements_per_segment=2)
+    m = mykl.solve(blade, 0.0, "coupled", modes=6)
+    rigid = 2 if root == "hinged" else 0
+    assert np.all(f.omega[:rigid] == 0.0) and np.all(m.omega[:rigid] == 0.0)
+    np.testing.assert_allclose(f.omega[rigid:], m.omega[rigid:], rtol=1e-9)
+    model = fem.build(blade, 0.0, "coupled", mass="lumped", elements_per_segment=2)
+    free_mass = model.M[model.free][:, model.free]
+    n_mass = np.count_nonzero(np.asarray(abs(free_mass).sum(axis=1)).ravel() > 0)  # free dofs with mass
+    fem.solve(blade, 0.0, "coupled", modes=n_mass - 1, mass="lumped", elements_per_segment=2)  # all the modes
+    with pytest.raises(mykl.InputError, match="only") as err:  # one of those dofs moves no mass of its own
+        fem.solve(blade, 0.0, "coupled", modes=n_mass, mass="lumped", elements_per_segment=2)
+    assert err.value.field == "modes"
+
+
 def test_fem_without_rotary_inertia_changes_no_bit():
     import mykl.fem as fem
 

@@ -54,6 +54,23 @@ def _dense_eigs(G: np.ndarray, C: np.ndarray, k: int, rigid_m: np.ndarray) -> tu
     return mu[::-1], z[:, ::-1]
 
 
+def _mass_factor(M: np.ndarray) -> tuple[np.ndarray, bool]:
+    """A factor ``C`` with ``M = C C'`` of the mass on the mass dofs, and whether it is square.
+
+    The Cholesky factor when ``M`` is positive definite; otherwise (a station's rotary inertia of rank one
+    on a twisted blade: its flap and lag slopes both carry mass, one combination of them none) the principal
+    coordinates that carry inertia (`mykl.eigen_solve.mass_coordinates`), scaled by ``sqrt(mu)``: ``C`` is
+    then (n_m, p), and the massless combinations drop out of the inverse problem as they do from ``G M``.
+    """
+    try:
+        return np.linalg.cholesky(M), True
+    except np.linalg.LinAlgError:
+        from ..eigen_solve import mass_coordinates
+
+        mu, V, moving = mass_coordinates(M)
+        return V[:, moving] * np.sqrt(mu[moving]), False
+
+
 def _inverse_eigs(K, M, k: int, shift: float, lu, mi: np.ndarray, rigid: np.ndarray, options: SolverOptions):
     """Lowest k elastic pairs (w^2, vectors on all free dofs) of the shifted inverse problem."""
     n_m = mi.size
@@ -62,9 +79,18 @@ def _inverse_eigs(K, M, k: int, shift: float, lu, mi: np.ndarray, rigid: np.ndar
         E[mi, np.arange(n_m)] = 1.0
         G = lu.solve(E)[mi]
         G = 0.5 * (G + G.T)
-        C = np.linalg.cholesky(M[mi][:, mi].toarray())
+        C, square = _mass_factor(M[mi][:, mi].toarray())
+        if k > C.shape[1] - rigid.shape[1]:
+            raise InputError(f"modes: the finite-element model has only {C.shape[1]} modes (a station's rotary "
+                             "inertia of rank one moves one combination of its slopes); ask for modes <= "
+                             f"{C.shape[1]} or add stations", field="modes")
         mu, z = _dense_eigs(G, C, k, rigid[mi])
         w2 = 1.0 / mu - shift
+        if not square:  # M x = C z on the mass dofs: all the inverse iteration below needs
+            Mx = np.zeros((K.shape[0], z.shape[1]))
+            Mx[mi] = C @ z
+            q = lu.solve(Mx) * (w2 + shift)[None, :]
+            return w2, q - rigid @ (rigid.T @ (M @ q))
         x = sla.solve_triangular(C.T, z, lower=False)  # z = C' x (not G C z: that would bring back the rigid part)
     else:
         # large consistent-mass meshes: shift-invert Lanczos about -shift (K itself may be singular)
