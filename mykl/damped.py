@@ -49,7 +49,7 @@ import numpy as np
 
 from .blade import Blade, resolve
 from .checks import check_choice, check_finite, rad_s_to_cpm, rpm_to_rad_s, speed_of
-from .eigen_solve import mass_coordinates
+from .eigen_solve import mass_coordinates, rigid_modes
 from .errors import InputError, shown
 from .response import readonly
 from .root import root_damper
@@ -65,6 +65,8 @@ class DampedModes:
     ``relaxation``: the real roots (1/s, negative: decaying without oscillation), e.g. the lag
     damper's own. ``deflection`` (modes, stations) complex shapes at the stations, root first,
     scaled to a unit largest component (the coupled analysis: (modes, stations, 2) flatwise, edgewise).
+    ``rigid``: the number of rigid-body modes (a hinged blade at rest), whose roots ``s = 0`` are left out of
+    both (`mykl.solve` lists them as ``omega = 0``); a damper on a rigid rotation leaves its relaxation root.
     """
 
     blade: Blade
@@ -74,6 +76,7 @@ class DampedModes:
     roots: np.ndarray
     relaxation: np.ndarray
     deflection: np.ndarray
+    rigid: int = 0
 
     @property
     def frequency(self) -> np.ndarray:
@@ -117,7 +120,8 @@ class DampedModes:
     def __repr__(self) -> str:
         n = self.roots.size
         ratios = ", ".join(f"{z:.3g}" for z in self.damping_ratio[:3]) + (", ..." if n > 3 else "")
-        return (f"DampedModes({self.blade.name or 'blade'}, {self.axis}, {self.rpm:g} RPM, {n} modes, "
+        rigid = f" (and {self.rigid} rigid)" if self.rigid else ""
+        return (f"DampedModes({self.blade.name or 'blade'}, {self.axis}, {self.rpm:g} RPM, {n} modes{rigid}, "
                 f"lag damper {self.blade.lag_damper:g}, g = {self.damping:g}; damping ratio {ratios})")
 
 
@@ -179,14 +183,34 @@ def damped_modes(blade: Blade | str, rpm: float | None = None, axis: str = "edge
     kept = np.union1d(system.massive, np.flatnonzero(c > 0))
     pencil = (_condensed(K, kept), system.M_scaled[np.ix_(kept, kept)], c[kept])
     s, x = _roots(*pencil)
-    oscillatory = s.imag > 1e-9 * np.abs(s)
-    real = np.abs(s.imag) <= 1e-9 * np.abs(s)
+    rigid = rigid_modes(system)
+    zero = _zero_roots(s, rigid, c)
+    oscillatory = (s.imag > 1e-9 * np.abs(s)) & ~zero
+    real = (np.abs(s.imag) <= 1e-9 * np.abs(s)) & ~zero
+    largest = float(np.abs(s).max(initial=0.0))
     order = np.argsort(np.abs(s[oscillatory]))
-    roots, x = _refine(*pencil, s[oscillatory][order], x[:, oscillatory][:, order], float(np.abs(s).max()))
-    shapes = x / system.dof_scale[kept][:, None]
+    roots, x_osc = _refine(*pencil, s[oscillatory][order], x[:, oscillatory][:, order], largest)
+    relaxation = _refine(*pencil, s[real].real.astype(complex), x[:, real], largest)[0].real  # slow ones too
+    shapes = x_osc / system.dof_scale[kept][:, None]
     deflection = _station_shapes(system, kept, shapes)
     return DampedModes(blade=blade, rpm=rpm, axis=axis, damping=g, roots=readonly(roots),
-                       relaxation=readonly(np.sort(s[real].real)), deflection=readonly(deflection))
+                       relaxation=readonly(np.sort(relaxation)), deflection=readonly(deflection),
+                       rigid=int(rigid.shape[1]))
+
+
+def _zero_roots(s: np.ndarray, rigid: np.ndarray, c: np.ndarray) -> np.ndarray:
+    """Which roots ``s`` are the rigid-body modes' ``s = 0`` (bool mask).
+
+    Each exact rigid mode (`mykl.eigen_solve.rigid_modes`: a free hinge at rest, a lag hinge on the axis)
+    is a double root ``s = 0``, or a single one when a damper acts on it (its other root is the damper's
+    relaxation). LAPACK returns a double zero split by rounding into a pair of size ``sqrt(eps) |s|_max``,
+    real or complex, that no threshold tells from a slow mode; their number is known exactly, so the
+    smallest that many roots are the rigid ones.
+    """
+    n_zero = sum(1 if float(v @ (c * v)) > 0 else 2 for v in rigid.T)
+    zero = np.zeros(s.shape, dtype=bool)
+    zero[np.argsort(np.abs(s), kind="stable")[:n_zero]] = True
+    return zero
 
 
 def _condensed(K: np.ndarray, kept: np.ndarray) -> np.ndarray:
@@ -270,6 +294,8 @@ def _station_shapes(system, kept: np.ndarray, shapes: np.ndarray) -> np.ndarray:
             out[:, offset + station, 0 if name == "Z" else 1] = shapes[row]
         else:
             out[:, offset + station] = shapes[row]
+    if out.shape[0] == 0:  # no oscillatory mode (a hinged blade at rest with one mass: rigid motion only)
+        return out
     flat = out.reshape(out.shape[0], -1)
     peak = flat[np.arange(flat.shape[0]), np.argmax(np.abs(flat), axis=1)]
     return out / peak.reshape((-1,) + (1,) * (out.ndim - 1))

@@ -83,3 +83,43 @@ def test_bad_inputs_and_table():
     assert "damping ratio" in text and "lag damper 20000" in text
     table = damped_modes("h3", 203, "edgewise").table()
     assert isinstance(table, mykl.tables.Table) and table.columns[-1] == "damping_ratio"
+
+
+@pytest.mark.parametrize("axis, rigid", [("flatwise", 1), ("edgewise", 1), ("coupled", 2)])
+def test_a_hinged_blade_at_rest_has_its_rigid_modes_left_out_not_listed_as_slow_modes(axis, rigid):
+    """At rest a hinged blade flaps and lags rigidly: s = 0, a double root that LAPACK splits by rounding into a
+    pair of about sqrt(eps) |s|_max (1e-5 rad/s on the H-3, real or complex). Those are not modes: the damped
+    roots are exactly i w of `mykl.solve`'s elastic modes, the rigid ones counted apart."""
+    h3 = mykl.h3()
+    w = mykl.solve(h3, 0.0, axis, modes=rigid + 4).omega
+    assert np.all(w[:rigid] == 0.0)
+    d = damped_modes(h3, 0.0, axis)
+    assert d.rigid == rigid and d.relaxation.size == 0
+    np.testing.assert_allclose(d.roots[:4], 1j * w[rigid:], rtol=1e-9)
+    assert f"(and {rigid} rigid)" in repr(d)
+
+
+def test_a_damper_on_the_rigid_lag_at_rest_leaves_its_relaxation_root():
+    """A (nearly) rigid blade lagging about its hinge at rest with a damper: I s^2 + c s = 0, so s = 0 (the
+    rigid mode, left out) and the relaxation s = -c / I, I = sum m (r - e)^2. The elastic coupling is of
+    order the relaxation over the first elastic root squared (1e-8 here); the rounding left after the
+    relaxation's polishing step a few 1e-7 (it grows with the ratio of the two: 1e-2 at a blade ten
+    thousand times stiffer)."""
+    r = np.linspace(0.5, 5.0, 8)
+    blade = mykl.Blade(radius=r, mass=np.full(8, 2.0), ei_flat=np.full(8, 1e7), ei_edge=np.full(8, 1e8),
+                       root="hinged", units="si", lag_damper=50.0)
+    d = damped_modes(blade, 0.0, "edgewise")
+    inertia = np.sum(blade.mass * (r - r[0]) ** 2)
+    assert d.rigid == 1
+    slow = d.relaxation[np.argmin(np.abs(d.relaxation))]
+    assert slow == pytest.approx(-50.0 / inertia, rel=1e-6)
+
+
+def test_a_blade_with_only_rigid_motion_has_no_damped_modes():
+    """One mass on a hinged blade at rest: it only turns about the hinge. No oscillatory mode, and no error."""
+    blade = mykl.Blade(radius=np.array([0.2, 0.9, 1.3, 5.5]), mass=np.array([0.0, 0.0, 2.0, 0.0]),
+                       ei_flat=np.full(4, 1e4), ei_edge=np.full(4, 8e4), root="hinged", units="si")
+    for axis in ("flatwise", "edgewise", "coupled"):
+        d = damped_modes(blade, 0.0, axis)
+        assert d.roots.size == 0 and d.deflection.shape[0] == 0 and d.rigid >= 1
+        assert "(none)" in str(d.table())
