@@ -370,7 +370,7 @@ def _vector_error(raw: list, w2: list, repeat_tol: float) -> list:
     measures). A root with no other distinct root beside it takes itself (or the rounding floor) as the gap.
     """
     size = [abs(v) for v in w2]
-    floor = 1e-300 * max(max(size, default=0.0), 1e-300)
+    floor = max(1e-300 * max(size, default=0.0), 1e-300)  # a gap never 0 (a lone rigid root: w2 = 0 exactly)
     out = []
     for i, (e, v) in enumerate(zip(raw, w2)):
         gaps = [abs(u - v) for u in w2 if not same_root(u, v, repeat_tol)]

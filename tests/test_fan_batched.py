@@ -129,3 +129,18 @@ def test_random_blades_batched_fan_equals_the_per_speed_fan(case):
         assert got == ref
         return
     _same_fan(got, ref)
+
+
+def test_a_fan_from_rest_of_a_hinged_blade_with_one_moving_mass():
+    """One point mass m at r on a hinged, massless blade: it only turns about the hinge at e, so at rest its one
+    flap and one lag mode are rigid (w = 0, a lone zero root the certification must not divide by), and turning
+    the centrifugal force alone restores them: w^2 = Omega^2 r / (r - e) flapping, Omega^2 e / (r - e) lagging."""
+    e, r = 0.4, 4.5
+    blade = mykl.Blade(radius=np.array([e, r]), mass=np.array([0.0, 2.3]), ei_flat=np.array([500.0, 9000.0]),
+                       ei_edge=np.array([7000.0, 1.3e5]), root="hinged", units="si")
+    rpm = np.linspace(0.0, 430.0, 5)
+    f = mykl.fan(blade, rpm, axis="both", modes=1, progress=False, method="eigen")
+    flap, lag = f.per_rev[0], f.per_rev[1]
+    assert f.omega[0][0] == 0.0 and f.omega[1][0] == 0.0
+    np.testing.assert_allclose(flap[1:], np.sqrt(r / (r - e)), rtol=1e-10)
+    np.testing.assert_allclose(lag[1:], np.sqrt(e / (r - e)), rtol=1e-10)
