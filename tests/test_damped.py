@@ -123,3 +123,31 @@ def test_a_blade_with_only_rigid_motion_has_no_damped_modes():
         d = damped_modes(blade, 0.0, axis)
         assert d.roots.size == 0 and d.deflection.shape[0] == 0 and d.rigid >= 1
         assert "(none)" in str(d.table())
+
+
+def test_relaxation_roots_are_where_the_real_pencil_is_singular():
+    """For real s the pencil P(s) = s^2 M + s C + K is real symmetric, and its determinant changes sign across
+    a simple real root: the H-3 at rest with a lag damper has two (the rigid lag's decay, 0.5 % off the rigid
+    blade's -c / I through the blade's bending, and the damped root rotation's own); each lies inside a bracket
+    of +-1e-6 of itself where det P changes sign, and a root-finder on det P (independent of the eigensolver)
+    agrees to 1e-8."""
+    from scipy.optimize import brentq
+
+    from mykl.damped import _matrices
+
+    h3 = mykl.h3().replace(lag_damper=2e4)
+    d = damped_modes(h3, 0.0, "edgewise")
+    assert d.rigid == 1 and d.relaxation.size == 2
+    K, c, system = _matrices(h3, 0.0, "edgewise", 0.0)
+
+    def det_sign(s):
+        return np.linalg.slogdet(K.real + s * np.diag(c) + s * s * system.M_scaled)[0]
+
+    e = h3.radius[0]
+    rigid_blade = -h3.lag_damper / np.sum(h3.mass * (h3.radius - e) ** 2)
+    slow = d.relaxation[np.argmin(np.abs(d.relaxation))]
+    assert 0.003 < slow / rigid_blade - 1 < 0.007
+    for s in d.relaxation:
+        lo, hi = s * (1 + 1e-6), s * (1 - 1e-6)
+        assert det_sign(lo) * det_sign(hi) < 0
+        assert brentq(det_sign, lo, hi, xtol=1e-15, rtol=1e-15) == pytest.approx(s, rel=1e-8)
