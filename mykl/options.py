@@ -91,6 +91,10 @@ class SolverOptions:
         the ratio of the stiffest element to the softest, `mykl.fem.FEModel.conditioning`)
         above which `mykl.fem` warns, and above which it refuses to answer. Defaults 1e-9
         (a ratio of about 5e6: a segment ~1/150 of its neighbour) and 1e-5.
+    fem_uncertainty_warn : float
+        Finite elements: `mykl.fem.solve` warns of the modes whose w^2 its eigen-solve and its energy form
+        confirm only to this relative difference (`mykl.fem.FEModel.uncertainty`, an upper estimate of the
+        error), naming them and the difference. Default 1e-2.
     """
 
     # roots and chains
@@ -116,6 +120,7 @@ class SolverOptions:
     fem_polish_iter: int = 4
     fem_condition_warn: float = 1e-9
     fem_condition_max: float = 1e-5
+    fem_uncertainty_warn: float = 1e-2
 
     def __post_init__(self) -> None:
         """Refuse text, booleans and non-positive values: every threshold is a finite number > 0

@@ -151,3 +151,38 @@ def test_too_many_elements_per_segment_are_named_as_the_cause():
     assert info.value.field == "elements_per_segment" and "fewer elements per segment" in str(info.value)
     fine = fem.solve("h3", elements_per_segment=200, modes=3).omega
     np.testing.assert_allclose(fine, mykl.solve("h3", modes=3).omega, rtol=1e-8)
+
+
+def test_modes_confirmed_only_to_a_percent_are_named_with_their_uncertainty():
+    """A twisted blade whose segment stiffnesses span four decades, with a 6 mm segment, cut into 8 elements per
+    segment: the assembly's rounding floor (4e4 rad^2/s^2) lies far above the two lowest w^2 (3 and 17), the
+    polish cannot run there, and the answer is off by 0.4 % in frequency against the exact lumped model
+    (`mykl.solve`; the lumped FE is exact at rest, and one element per segment agrees to 1e-9). The warning
+    about the assembly alone estimated 4e-7; the modes themselves are named with their measured uncertainty,
+    which bounds their actual error (or, should the rounding tip the count, the model is refused)."""
+    r = np.array([0.0, 0.2657706305382508, 0.8377019047556409, 2.8493640673215017, 3.0913175904095187,
+                  3.249826083613274, 3.4278660331344706, 3.7324555739427496, 4.249114798421098, 4.605867318786798,
+                  4.611513258159793, 5.549150266830683, 5.663775144896702])
+    m = np.array([0.0, 0.0, 0.9636504739911668, 0.8639185805600174, 0.0, 0.0, 0.288441923546376, 1.308826359306074,
+                  2.020031657261915, 0.830765400173371, 0.0, 1.8083949125066945, 0.22682971022081122])
+    ei = np.array([290342.8054169857, 131.96510812474855, 6773.30059976801, 2976.229332704349, 231874.78270186848,
+                   58690.617882887615, 12125.412721352503, 441.56384114332593, 53749.51917503971, 383614.7356886694,
+                   127787.39664148763, 738697.4806506158, 23188.466746350106])
+    blade = mykl.Blade(radius=r, mass=m, ei_flat=ei, ei_edge=5.59708315507872 * ei, units="si",
+                       twist=np.linspace(0.0, -22.319754977130657, 13))
+    exact = mykl.solve(blade, 0.0, "coupled", modes=2).omega
+    one, warned_one = _solve(blade, 0.0, "coupled", modes=2, mass="lumped", elements_per_segment=1)
+    np.testing.assert_allclose(one.omega, exact, rtol=1e-9)
+    assert not any(w.modes for w in warned_one)
+    try:  # so near the edge that another BLAS's rounding may tip the completeness count: then it refuses
+        fe, warned = _solve(blade, 0.0, "coupled", modes=2, mass="lumped", elements_per_segment=8)
+    except mykl.InputError as exc:
+        assert exc.field in ("elements_per_segment", "radius")
+        return
+    error = np.abs(fe.omega**2 / exact**2 - 1)
+    assert error.max() > 1e-3  # the answer is indeed poor
+    named = [w for w in warned if w.modes]
+    assert len(named) == 1 and named[0].modes == (1, 2) and "confirmed only" in str(named[0])
+    model = fem.build(blade, 0.0, "coupled", mass="lumped", elements_per_segment=8)
+    model.eig(2)
+    assert np.all(model.uncertainty >= error)  # the named uncertainty bounds the actual error

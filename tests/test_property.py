@@ -125,8 +125,8 @@ def extreme_blades(draw):
 def _fem_agrees_or_declares(blade, rpm, axis, k, tm):
     """Refine the lumped FE (2, 4, 8 elements per segment) until it agrees with tm, or it refuses or warns.
 
-    A mode the FE names as unresolved (`IllConditionedWarning.modes`) is declared, not compared; the
-    others must agree within the mesh study's error plus the FE's own estimate of its rounding error
+    A mode the FE names as unresolved or confirmed only roughly (`IllConditionedWarning.modes`) is declared, not
+    compared; the others must agree within the mesh study's error plus the FE's own estimate of its rounding error
     (`FEModel.uncertainty`, relative in w^2: half of it in frequency) and, when it warns of its
     assembly's conditioning, that estimate (1e4 x `FEModel.conditioning`).
     """
@@ -147,7 +147,8 @@ def _fem_agrees_or_declares(blade, rpm, axis, k, tm):
             model.eig(k)
         warned = [w.message for w in caught if issubclass(w.category, fem.IllConditionedWarning)]
         declared = {m - 1 for w in warned for m in w.modes}
-        assert declared == {m - 1 for m in model.unresolved}
+        rough = np.flatnonzero(model.uncertainty > model.options.fem_uncertainty_warn)
+        assert declared == {m - 1 for m in model.unresolved} | set(rough.tolist())
         if prev is not None:
             tol = 3 * np.abs(prev - f) / 15 + 1e-10 * float(tm.max()) + 0.5 * model.uncertainty * tm
             if any(not w.modes for w in warned):  # its estimate of the digits the assembly lost

@@ -63,8 +63,10 @@ def build(blade: Blade | str, rpm: float | None = None, axis: str = "flatwise", 
 class IllConditionedWarning(UserWarning):
     """The finite-element model has lost digits in its assembly (see `FEModel.conditioning`).
 
-    ``modes``: the modes (1-based) the warning is about, those below the assembly's resolution
-    (`FEModel.unresolved`); empty when it is about the whole assembly (its conditioning).
+    ``modes``: the modes (1-based) the warning is about, those it does not vouch for: below the assembly's
+    resolution (`FEModel.unresolved`), or confirmed only to more than
+    `mykl.options.SolverOptions.fem_uncertainty_warn` (`FEModel.uncertainty`); empty when it is about the whole
+    assembly (its conditioning).
     """
 
     def __init__(self, message: str, modes: tuple[int, ...] = ()):
@@ -73,7 +75,18 @@ class IllConditionedWarning(UserWarning):
 
 
 def _check_resolved(model: FEModel, w2: np.ndarray) -> None:
-    """Warn of the modes whose w^2 the model cannot confirm to one digit (`FEModel.unresolved`)."""
+    """Warn of the modes whose w^2 the model cannot confirm to one digit (`FEModel.unresolved`), and of those it
+    confirms only to more than `mykl.options.SolverOptions.fem_uncertainty_warn` (with that difference)."""
+    rough = [int(k) + 1 for k in np.flatnonzero(model.uncertainty > model.options.fem_uncertainty_warn)
+             if int(k) + 1 not in model.unresolved]
+    if rough:
+        spread = ", ".join(f"{model.uncertainty[k - 1]:.1g}" for k in rough)
+        one = len(rough) == 1
+        warnings.warn(IllConditionedWarning(
+            f"fem: mode{'' if one else 's'} {', '.join(map(str, rough))} {'is' if one else 'are'} confirmed only to a "
+            f"relative {spread} in w^2 (the eigen-solve and the energy form differ by that much; the assembly's "
+            f"rounding floor, {model.rounding:.3g} rad^2/s^2, lies above {'its' if one else 'their'} w^2): check with "
+            "mykl.solve or use fewer elements per segment", modes=tuple(rough)), stacklevel=3)
     if not model.unresolved:
         return
     ks = ", ".join(str(k) for k in model.unresolved)
