@@ -82,10 +82,11 @@ def _check_resolved(model: FEModel, w2: np.ndarray) -> None:
     if rough:
         spread = ", ".join(f"{model.uncertainty[k - 1]:.1g}" for k in rough)
         one = len(rough) == 1
+        floor = (f"; the assembly's rounding floor, {model.rounding:.3g} rad^2/s^2, lies above "
+                 f"{'its' if one else 'their'} w^2" if all(w2[k - 1] < model.rounding for k in rough) else "")
         warnings.warn(IllConditionedWarning(
             f"fem: mode{'' if one else 's'} {', '.join(map(str, rough))} {'is' if one else 'are'} confirmed only to a "
-            f"relative {spread} in w^2 (the eigen-solve and the energy form differ by that much; the assembly's "
-            f"rounding floor, {model.rounding:.3g} rad^2/s^2, lies above {'its' if one else 'their'} w^2): check with "
+            f"relative {spread} in w^2 (the eigen-solve and the energy form differ by that much{floor}): check with "
             "mykl.solve or use fewer elements per segment", modes=tuple(rough)), stacklevel=3)
     if not model.unresolved:
         return
