@@ -57,3 +57,10 @@ def _strip_first_torsion(rpm: float) -> float:
                     "omega^2.": lambda: _strip_first_torsion(0.0)})
 def _strip_torsion_750() -> float:
     return _strip_first_torsion(STRIP_RPM)
+
+
+@exercise("13.link_five_percent", rtol=1e-6, unit="lbf in/rad")
+def _link_five_percent() -> float:
+    """First-order pitch-link stiffness for a 5 % rise of the first torsion frequency of the bar at rest."""
+    r = solve(exercise_bar(PITCH_LINK), 0.0, axis="torsion", modes=1)
+    return float(PITCH_LINK + 0.05 * r.omega[0] / r.sensitivity("pitch_link_stiffness")[0])
