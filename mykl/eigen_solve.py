@@ -304,8 +304,7 @@ def certify(system: LumpedSystem, raw: np.ndarray, x: np.ndarray, elements: np.n
     if vector_error is None:
         energy, rounding, Kx = energies_and_forces(system, elements, omega2, tension, x)
         w2 = energy / mass
-        r = Kx - Mx * w2[:, None, :]  # the residual relative to the forces, squared
-        residual2 = (np.einsum("snk,snk->sk", r, r) / np.maximum(np.einsum("snk,snk->sk", Kx, Kx), 1e-300)).tolist()
+        residual2 = relative_residual2(Kx, Mx, w2).tolist()
         vector_error = [None] * len(rigid)
     else:
         energy, rounding = total_energy(elements, system, omega2, tension, x)
@@ -323,6 +322,13 @@ def certify(system: LumpedSystem, raw: np.ndarray, x: np.ndarray, elements: np.n
                      unresolved=np.array([j.unresolved for j in judged], dtype=bool),
                      rough=np.array([j.rough for j in judged], dtype=bool),
                      estimate=np.array([j.estimate for j in judged]).reshape(w2.shape))
+
+
+def relative_residual2(Kx: np.ndarray, Mx: np.ndarray, w2: np.ndarray) -> np.ndarray:
+    """``|K x - w^2 M x|^2 / |K x|^2`` of each mode, the accurate residual relative to the forces, squared, that
+    `_judged` holds against `RESIDUAL_LIMIT`: ``Kx`` and ``Mx`` (..., n, k) with the modes last, ``w2`` (..., k)."""
+    r = Kx - Mx * w2[..., None, :]
+    return np.einsum("...nk,...nk->...k", r, r) / np.maximum(np.einsum("...nk,...nk->...k", Kx, Kx), 1e-300)
 
 
 class Judgement(NamedTuple):

@@ -23,7 +23,7 @@ def mode_shapes(chain: Chain, blade: Blade, w2: np.ndarray,
     """
     w2 = np.array(w2, dtype=float)
     rank_in_group = repeat_ranks(w2, options.repeat_tol)
-    for a, b in repeat_groups(w2, options.repeat_tol):  # a double root the search split by a few ulp: one value
+    for a, b in _runs(rank_in_group):  # a double root the search split by a few ulp: one value
         w2[a:b] = np.mean(w2[a:b])
     p = propagate(chain, w2, count=False, keep=True)
     c = null_vectors(chain.root_matrix @ p.states[-1], rank_in_group)
@@ -64,8 +64,13 @@ def shapes_from_states(states: np.ndarray, blade: Blade, w2: np.ndarray,
 def repeat_groups(w2: np.ndarray, repeat_tol: float) -> list[tuple[int, int]]:
     """The runs ``[a, b)`` of repeated roots in ascending ``w2`` (`mykl.isolation.repeat_ranks`: neighbours
     that are one root, `mykl.options.same_root`, belong to one run)."""
-    cuts = np.flatnonzero(repeat_ranks(w2, repeat_tol) == 0)[1:].tolist()
-    return list(zip([0, *cuts], [*cuts, len(w2)]))
+    return _runs(repeat_ranks(w2, repeat_tol))
+
+
+def _runs(rank_in_group: np.ndarray) -> list[tuple[int, int]]:
+    """The runs ``[a, b)`` that `mykl.isolation.repeat_ranks`' positions mark (a run starts at each 0)."""
+    cuts = np.flatnonzero(rank_in_group == 0)[1:].tolist()
+    return list(zip([0, *cuts], [*cuts, len(rank_in_group)]))
 
 
 def _with_hub_stations(states: np.ndarray, blade: Blade) -> np.ndarray:

@@ -163,13 +163,14 @@ def resolve_regions(blade: Blade, regions, kind: str) -> tuple[ResolvedRegion, .
     for k, region in enumerate(items):
         where = f"stiffness[{k}]"
         reg = _region(blade, region, kind, where)
-        cells = set(reg.segments.tolist()) if reg.segments.size else {0}  # the link: one cell
+        if isinstance(region, PitchLink) and any(isinstance(r.region, PitchLink) for r in out):
+            raise InputError(f"{where}: a second PitchLink; the blade has one pitch link, give it one factor",
+                             field="stiffness", value=region)
         for f in reg.fields:
-            if taken.setdefault(f, set()) & cells:
-                raise InputError(f"{where}: a second PitchLink; the blade has one pitch link, give it one factor"
-                                 if f == LINK else f"{where}: overlaps another region in {f}; give each segment one "
-                                 "factor", field="stiffness", value=region)
-            taken[f] |= cells
+            if taken.setdefault(f, set()) & set(reg.segments.tolist()):
+                raise InputError(f"{where}: overlaps another region in {f}; give each segment one factor",
+                                 field="stiffness", value=region)
+            taken[f] |= set(reg.segments.tolist())
         out.append(reg)
     return tuple(out)
 

@@ -28,7 +28,7 @@ import numpy as np
 
 from .blade import Blade
 from .eigen_energy import ROUNDING
-from .eigen_solve import _judged, lowest_pairs
+from .eigen_solve import _judged, lowest_pairs, relative_residual2
 from .options import DEFAULT_MODES, DEFAULT_OPTIONS, SolverOptions
 from .torsion import TorsionChain, TorsionResult, TorsionShapes, build, solve_torsion
 
@@ -92,8 +92,7 @@ def solve_torsion_eigen(blade: Blade, rpm: float, modes: int | None = None, pitc
     Kphi, energy, rounding = _forces(k, station, phi, first)
     mass = np.sum(inertia[first:, None] * phi**2, axis=0)
     w2 = energy / mass
-    r = Kphi - inertia[first:, None] * phi * w2
-    residual2 = np.sum(r**2, axis=0) / np.maximum(np.sum(Kphi**2, axis=0), 1e-300)
+    residual2 = relative_residual2(Kphi, inertia[first:, None] * phi, w2)
     # no rigid modes (the root is clamped in pitch or held by the link); a root at or below zero is the
     # transfer search's to answer (a statically unstable blade, worded there)
     j = _judged(raw.tolist(), w2.tolist(), (rounding / mass).tolist(), residual2.tolist(), None, 0, 0.0,

@@ -86,12 +86,12 @@ def _inverse_eigs(K, M, k: int, shift: float, lu, mi: np.ndarray, rigid: np.ndar
                              f"{C.shape[1]} or add stations", field="modes")
         mu, z = _dense_eigs(G, C, k, rigid[mi])
         w2 = 1.0 / mu - shift
-        if not square:  # M x = C z on the mass dofs: all the inverse iteration below needs
+        if square:
+            x = sla.solve_triangular(C.T, z, lower=False)  # z = C' x (not G C z: that would bring back the rigid part)
+            Mx = np.asarray(M[:, mi] @ x)
+        else:  # M x = C z on the mass dofs: all the inverse iteration below needs
             Mx = np.zeros((K.shape[0], z.shape[1]))
             Mx[mi] = C @ z
-            q = lu.solve(Mx) * (w2 + shift)[None, :]
-            return w2, q - rigid @ (rigid.T @ (M @ q))
-        x = sla.solve_triangular(C.T, z, lower=False)  # z = C' x (not G C z: that would bring back the rigid part)
     else:
         # large consistent-mass meshes: shift-invert Lanczos about -shift (K itself may be singular)
         # a fixed start vector: ARPACK's default is random, which made the results vary run to run
@@ -102,8 +102,9 @@ def _inverse_eigs(K, M, k: int, shift: float, lu, mi: np.ndarray, rigid: np.ndar
             return _without_rigid(K, M, x, rigid, k)
         order = np.argsort(w2)
         w2, x = w2[order], x[:, order]
+        Mx = np.asarray(M[:, mi] @ x)
     # every dof from the mass dofs: (K + s M) q = (w^2 + s) M q; then without the rigid part it amplified
-    q = lu.solve(np.asarray(M[:, mi] @ x)) * (w2 + shift)[None, :]
+    q = lu.solve(Mx) * (w2 + shift)[None, :]
     return w2, q - rigid @ (rigid.T @ (M @ q))
 
 
