@@ -89,7 +89,8 @@ class RootLoads:
 
     @classmethod
     def from_responses(cls, responses: Sequence[Response], centrifugal: bool = True) -> RootLoads:
-        """Root loads from `mykl.respond` results at several harmonics (flatwise and/or edgewise).
+        """Root loads from `mykl.respond` results at several harmonics (flatwise, edgewise and/or coupled: a
+        coupled response gives both directions' root loads).
 
         Each response adds its root shear and moment about the rotor centre at its harmonic
         (integer harmonics only; two responses at the same harmonic and axis add). With
@@ -111,10 +112,13 @@ class RootLoads:
         data = {k: np.zeros(top + 1, dtype=complex) for k in _COMPONENTS}
         for r in responses:
             n = int(round(r.harmonic))
-            about_centre = r.root_moment + r.blade.root_radius * r.root_shear
-            shear, moment = ("vertical", "flap_moment") if r.axis == "flatwise" else ("inplane", "lag_moment")
-            data[shear][n] += r.root_shear if n else r.root_shear.real
-            data[moment][n] += about_centre if n else about_centre.real
+            directions = ("flatwise", "edgewise") if r.axis == "coupled" else (r.axis,)
+            for k, direction in enumerate(directions):
+                root_shear = complex(np.ravel(r.root_shear)[k])
+                about_centre = complex(np.ravel(r.root_moment)[k]) + r.blade.root_radius * root_shear
+                shear, moment = ("vertical", "flap_moment") if direction == "flatwise" else ("inplane", "lag_moment")
+                data[shear][n] += root_shear if n else root_shear.real
+                data[moment][n] += about_centre if n else about_centre.real
         if centrifugal:
             data["radial"][0] += responses[0].blade.centrifugal_force(responses[0].rpm)
         return cls(units=units, **data)

@@ -14,6 +14,9 @@ if TYPE_CHECKING:  # pragma: no cover
     from .response import Response, Sweep
 
 _UNITS = {"deflection": "length", "slope": None, "moment": "moment", "shear": "force"}
+#: the two columns of a coupled response's quantities (rotor axes)
+_COUPLED_NAMES = {"deflection": ("flatwise Z", "edgewise X"), "slope": ("flatwise theta_F", "edgewise theta_E"),
+                  "moment": ("flatwise M_F", "edgewise M_E"), "shear": ("flatwise S_F", "edgewise S_E")}
 
 
 def _unit(units: str, quantity: str) -> str:
@@ -35,13 +38,20 @@ def plot_response(response: Response, quantity: str = "deflection", axes=None):
     top, bottom = axes
     value = getattr(response, quantity)
     r = response.radius
-    top.plot(r, np.abs(value), marker=".")
+    coupled = value.ndim == 2
+    columns = value.reshape(value.shape[0], -1)
+    names = _COUPLED_NAMES[quantity] if coupled else (None,)
+    floor = 1e-12 * max(float(np.abs(value).max()), 1e-300)
+    for k, name in enumerate(names):
+        top.plot(r, np.abs(columns[:, k]), marker=".", label=name)
+        big = np.abs(columns[:, k]) > floor
+        bottom.plot(r[big], np.degrees(np.angle(columns[big, k])), marker=".", label=name)
     top.set_ylabel(f"|{quantity}| ({_unit(response.blade.units, quantity)})")
     top.set_title(f"{response.blade.name or 'blade'}: {response.axis} response at "
                   + (f"{response.harmonic:g}/rev, " if not math.isnan(response.harmonic) else "")
                   + f"{response.omega:.4g} rad/s, {response.rpm:g} RPM, g = {response.damping:g}")
-    big = np.abs(value) > 1e-12 * max(float(np.abs(value).max()), 1e-300)
-    bottom.plot(r[big], np.degrees(np.angle(value[big])), marker=".")
+    if coupled:
+        top.legend()
     bottom.set_ylabel("phase (deg, against the load's cosine)")
     bottom.set_xlabel(f"radius r ({label(response.blade.units, 'length')})")
     for ax in axes:
@@ -57,7 +67,12 @@ def plot_sweep(sweep: Sweep, ax=None):
         _, ax = plt.subplots(figsize=(7, 4))
     rotating = sweep.rpm > 0
     x = sweep.per_rev if rotating else sweep.omega
-    ax.semilogy(x, np.abs(sweep.tip))
+    if sweep.tip.ndim == 2:  # coupled: one line per direction
+        ax.semilogy(x, np.abs(sweep.tip[:, 0]), label="flatwise Z")
+        ax.semilogy(x, np.abs(sweep.tip[:, 1]), label="edgewise X")
+        ax.legend()
+    else:
+        ax.semilogy(x, np.abs(sweep.tip))
     ax.set_xlabel("excitation frequency (per rev)" if rotating else "excitation frequency (rad/s)")
     ax.set_ylabel(f"|tip deflection| ({label(sweep.blade.units, 'length')})")
     ax.set_title(f"{sweep.blade.name or 'blade'}: {sweep.axis} tip response, {sweep.rpm:g} RPM")

@@ -23,6 +23,7 @@ Station order inside this module is tip first (the thesis's numbering).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -189,23 +190,27 @@ def check_tension(blade: Blade, tension: np.ndarray, rpm: float, x_max: float) -
 
 
 def segment_fields(blade: Blade, tension: np.ndarray, axis: str, convention: str = "default",
-                   pitch: float = 0.0) -> np.ndarray:
+                   pitch: float = 0.0, field: Callable[..., np.ndarray] | None = None) -> np.ndarray:
     """Field matrices (..., n_seg, D, D) of the analysed blade's segments, tip first, physical units.
 
     ``tension`` (..., n_seg) is `tensions`' (any leading axes: one set of fields per speed);
     D = 4 (flatwise, edgewise) or 8 (coupled: the principal-axis blocks rotated by the segment's
-    midpoint twist plus ``pitch``, degrees).
+    midpoint twist plus ``pitch``, degrees). ``field(T, l, EI)`` is the 4x4 principal-axis relation of
+    one direction (default: `mykl.derivation.numeric_field` of ``convention``; the forced response passes
+    the complex-stiffness one of `mykl.response_chain.complex_fields`, so both are rotated by one rule).
     """
     lengths = blade.segment_lengths[::-1].copy()  # tip first, contiguous (NumPy's power may differ by layout)
-    field = numeric_field("exact" if convention == "default" else "thesis")
+    if field is None:
+        field = numeric_field("exact" if convention == "default" else "thesis")
     ei_f, ei_e = blade.ei_flat[::-1][:-1], blade.ei_edge[::-1][:-1]
     if axis != "coupled":
         return field(tension, lengths, ei_f if axis == "flatwise" else ei_e)
     twist = blade.twist[::-1]
     b = np.deg2rad(0.5 * (twist[:-1] + twist[1:]) + pitch)  # segment angle at its midpoint
-    blocks = np.zeros(tension.shape + (8, 8))
-    blocks[..., :4, :4] = field(tension, lengths, ei_f)
-    blocks[..., 4:, 4:] = field(tension, lengths, ei_e)
+    flat, edge = field(tension, lengths, ei_f), field(tension, lengths, ei_e)
+    blocks = np.zeros(tension.shape + (8, 8), dtype=np.result_type(flat, edge))
+    blocks[..., :4, :4] = flat
+    blocks[..., 4:, 4:] = edge
     R = numeric_rotation()(b)
     return np.swapaxes(R, -1, -2) @ blocks @ R
 

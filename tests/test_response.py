@@ -213,8 +213,8 @@ def test_spring_limits_of_the_response():
 @pytest.mark.parametrize("kwargs, field", [
     ({"load": [1.0, 2.0]}, "load"), ({"load": "wind"}, "load"), ({"load": np.full(21, np.nan)}, "load"),
     ({"damping": -0.1}, "damping"), ({"damping": "some"}, "damping"), ({"harmonic": -1}, "harmonic"),
-    ({"harmonic": "1/rev"}, "harmonic"), ({"axis": "coupled"}, "axis"), ({"rpm": -3}, "rpm"),
-    ({"harmonic": 0.0, "rpm": 0.0}, "harmonic"),
+    ({"harmonic": "1/rev"}, "harmonic"), ({"axis": "torsion"}, "axis"), ({"axis": "coupled"}, "load"),
+    ({"rpm": -3}, "rpm"), ({"harmonic": 0.0, "rpm": 0.0}, "harmonic"),
 ])
 def test_bad_inputs_name_the_field(kwargs, field):
     args = {"blade": mykl.h3(), "rpm": 203, "load": np.ones(21), "harmonic": 1.0}
