@@ -26,6 +26,9 @@ torsional inertia about the elastic axis (no ``m e^2`` to add), their difference
 propeller moment ``Omega^2 (I_lag - I_flap) phi``, and in every bending analysis they are the rotary
 inertia of the slopes (`mykl.rotary`: flatwise ``I_flap``, edgewise ``I_lag``); ``cg_offset`` is the
 chordwise distance from the elastic axis to the station's centre of mass, positive toward the leading edge;
+``tension_radius`` is k_A, the radius of gyration about the elastic axis of the section's tension-carrying
+(modulus-weighted) area, per station in the thesis layout like GJ: the centrifugal tension ``T`` of a segment
+stiffens its torsion to ``GJ + T k_A^2`` (the trapeze effect, `mykl.torsion`);
 ``pitch_link_stiffness`` is the root torsional spring (moment per radian; ``inf``: clamped in pitch).
 
 ``twist`` is the angle of the flatwise principal axis to the plane of rotation at each
@@ -102,6 +105,10 @@ class Blade:
         Also the slopes' rotary inertia in the bending analyses (`mykl.rotary`).
     cg_offset : chordwise elastic-axis-to-centre-of-mass distance of each station (length),
         positive toward the leading edge; default ``None`` (zero).
+    tension_radius : k_A of the segment inboard of each station (length), >= 0: the radius of gyration
+        about the elastic axis of the section's modulus-weighted area, ``k_A^2 = int E r^2 dA / int E dA``
+        (Houbolt and Brooks, NACA Report 1346, 1958). The torsion analyses use ``GJ + T k_A^2`` (the
+        trapeze effect of the centrifugal tension ``T``); default ``None`` (zero: no trapeze effect).
     pitch_link_stiffness : root torsional spring of the pitch link (force x length per radian),
         > 0; default ``inf`` (clamped in pitch). A design variable of the torsion analyses when finite:
         ``ModalResult.sensitivity("pitch_link_stiffness")`` and `mykl.PitchLink` in `mykl.place`.
@@ -129,6 +136,7 @@ class Blade:
     flap_inertia: np.ndarray | None = None
     lag_inertia: np.ndarray | None = None
     cg_offset: np.ndarray | None = None
+    tension_radius: np.ndarray | None = None
     pitch_link_stiffness: float = math.inf
     flap_spring: float | None = None
     lag_spring: float | None = None
@@ -274,7 +282,8 @@ class Blade:
     def uniform(cls, length: float, mass_per_length: float, ei_flat: float, ei_edge: float | None = None,
                 segments: int = 50, root: str = "hingeless", root_radius: float = 0.0, twist: float = 0.0,
                 units: str = "ips", name: str = "", gj: float | None = None, flap_inertia: float | None = None,
-                lag_inertia: float | None = None, cg_offset: float | None = None, **kwargs: Any) -> Blade:
+                lag_inertia: float | None = None, cg_offset: float | None = None,
+                tension_radius: float | None = None, **kwargs: Any) -> Blade:
         """A uniform blade from ``root_radius`` to ``root_radius + length`` in ``segments`` equal segments.
 
         Each segment's mass ``mass_per_length * l`` is split in halves at its two ends (the lumping
@@ -282,7 +291,8 @@ class Blade:
         ``twist`` (degrees) turns the principal axes linearly from 0 at the root to ``twist`` at the tip.
         Optional uniform section properties: ``gj`` (stiffness), ``flap_inertia`` and ``lag_inertia``
         per unit length (mass x length^2 / length, lumped in halves like the mass), ``cg_offset``
-        (length); other keywords (``pitch_link_stiffness``, ``nominal_rpm``, ...) go to the Blade.
+        and ``tension_radius`` (length); other keywords (``pitch_link_stiffness``, ``nominal_rpm``, ...) go to
+        the Blade.
         """
         length = check_range("length", check_positive("length", length), "length", "a length")
         mass_per_length = check_positive("mass_per_length", mass_per_length)
@@ -300,7 +310,8 @@ class Blade:
         mass[0] = mass[-1] = dm / 2
         ei_e = ei_flat if ei_edge is None else ei_edge
         for key, value, per in (("gj", gj, False), ("flap_inertia", flap_inertia, True),
-                                ("lag_inertia", lag_inertia, True), ("cg_offset", cg_offset, False)):
+                                ("lag_inertia", lag_inertia, True), ("cg_offset", cg_offset, False),
+                                ("tension_radius", tension_radius, False)):
             if value is not None:  # per unit length: times the length of blade each station carries
                 kwargs[key] = np.full(segments + 1, check_finite(key, value)) * (mass / mass_per_length if per else 1.0)
         try:
@@ -367,7 +378,8 @@ class Blade:
             return self
         f = IPS_TO_SI if units == "si" else {k: 1.0 / v for k, v in IPS_TO_SI.items()}
         factor = {"gj": f["stiffness"], "flap_inertia": f["mass"] * f["length"] ** 2,
-                  "lag_inertia": f["mass"] * f["length"] ** 2, "cg_offset": f["length"]}
+                  "lag_inertia": f["mass"] * f["length"] ** 2, "cg_offset": f["length"],
+                  "tension_radius": f["length"]}
         sections = {k: None if getattr(self, k) is None else getattr(self, k) * factor[k] for k in SECTION_FIELDS}
         return self.replace(radius=self.radius * f["length"], mass=self.mass * f["mass"],
                             ei_flat=self.ei_flat * f["stiffness"], ei_edge=self.ei_edge * f["stiffness"],

@@ -379,9 +379,14 @@ def to_bmodes(blade: Any, path: str | Path) -> Path:
     mass, inertia and offset and every segment stiffness (the root station's unused stiffness
     becomes the first segment's). Only hingeless blades (BModes' cantilever) are written; SI units.
     BModes needs an axial stiffness: the deck carries ``AXIAL_FACTOR * max EI / L^2`` (axial modes far
-    above the bending ones), so reading it back needs ``rigid_axial=True``.
+    above the bending ones), so reading it back needs ``rigid_axial=True``. A deck has no column for the
+    trapeze effect: a blade with a nonzero ``tension_radius`` is refused rather than written without it.
     """
     path = Path(path)
+    if np.any(blade.section("tension_radius") != 0):
+        raise InputError("tension_radius: a BModes section file has no tension-torsion (trapeze) column, so the "
+                         "deck would lose the T k_A^2 term of this blade's torsion; write "
+                         "blade.replace(tension_radius=None) to export the rest", field="tension_radius")
     if blade.root != "hingeless":
         raise InputError("root: a BModes blade deck has a cantilevered root; only hingeless blades can be written",
                          field="root", value=blade.root)

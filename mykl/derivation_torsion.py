@@ -22,7 +22,9 @@ tip) and the relations carry the state from ``n+1`` to ``n``: ``X_n = P_n F_n X_
 Field (massless segment of length ``l`` and stiffness ``GJ``)
     No inertia, so the torque is the same at both ends, ``T_n^- = T_{n+1}``; the twist
     grows linearly along it, ``GJ (phi_{n+1} - phi_n) / l = T_{n+1}``, so
-    ``phi_n = phi_{n+1} - (l / GJ) T_{n+1}``.
+    ``phi_n = phi_{n+1} - (l / GJ) T_{n+1}``. On a rotating blade with ``tension_radius`` the
+    segment's ``GJ`` is ``GJ + T_c k_A^2``, stiffened by its centrifugal tension ``T_c`` (the trapeze
+    effect, `mykl.torsion.segment_gj`): the same relation with a larger stiffness.
 
 Point (lumped station, torsional inertia ``I = I_flap + I_lag`` about the elastic axis)
     Torques on the station about the outward axis, in simple harmonic motion at ``omega``:

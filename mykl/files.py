@@ -17,6 +17,7 @@ TOML::
     flap_inertia = [...]     # optional: station mass moments of inertia about the EA
     lag_inertia = [...]
     cg_offset = [...]        # optional: chordwise EA-to-cg distance, + toward the LE
+    tension_radius = [...]   # optional: k_A of the tension-carrying area (segment inboard, as GJ)
 
 The [blade] table may also hold ``pitch_link_stiffness`` (moment per radian; default: clamped in
 pitch) and the root hardware ``flap_spring``, ``lag_spring``, ``lag_damper``, ``lag_hinge_offset``

@@ -2,7 +2,8 @@
 
 The coupled flatwise-edgewise analysis (`mykl.transfer`, thesis Chapter II.B.3) extended by the
 torsion of the section about its elastic axis, for blades with torsion properties (`mykl.Blade`
-fields ``gj``, ``flap_inertia``, ``lag_inertia``, ``cg_offset``, ``pitch_link_stiffness``).
+fields ``gj``, ``flap_inertia``, ``lag_inertia``, ``cg_offset``, ``pitch_link_stiffness``, and
+``tension_radius`` for the trapeze effect).
 
 State vector (rotor axes, Z out of the plane of rotation, X in it, positive toward the leading
 edge; station n inboard of n+1, numbered from the tip)::
@@ -15,7 +16,8 @@ the flatwise and edgewise bending states of the flap-lag analysis followed by th
 Field (massless segment)
     block diagonal: the exact tensioned bending segment of the flap-lag analysis (principal
     axes at the segment's midpoint angle, rotated to rotor axes) and the torsion segment
-    ``phi_n = phi_{n+1} - (l/GJ) T_{n+1}``. Bending and torsion are uncoupled in the segment
+    ``phi_n = phi_{n+1} - (l/GJ) T_{n+1}``, ``GJ`` stiffened by the trapeze effect ``T k_A^2``
+    (`mykl.torsion.segment_gj`). Bending and torsion are uncoupled in the segment
     (the elastic axis is the shear centre and the tension centre: no structural coupling).
 Point (lumped station)
     ``f_n = f_{n+1} - (K_p - omega^2 M_p) q_n`` on the station displacements
@@ -50,7 +52,7 @@ from .errors import InputError
 from .isolation import back_substitute, lowest_roots, null_vectors, repeat_ranks
 from .options import DEFAULT_MODES, DEFAULT_OPTIONS
 from .shape_results import StationShapesResult
-from .torsion import require_torsion
+from .torsion import require_torsion, segment_gj
 from .transfer import _LAYOUT, Propagation, _negative_count, _orthonormalise, _rank
 from .transfer import build as build_bending
 
@@ -125,7 +127,7 @@ def build(blade: Blade, rpm: float, pitch: float = 0.0) -> FLTChain:
     fields = np.zeros((n_seg, DIM, DIM))
     fields[:, :8, :8] = bend.fields
     field, _ = numeric_matrices()
-    lengths, gj = blade.segment_lengths[::-1], blade.gj[1:][::-1]
+    lengths, gj = blade.segment_lengths[::-1], segment_gj(blade, rpm_to_rad_s(rpm))[::-1]
     fields[:, 8, 8] = fields[:, 9, 9] = 1.0
     fields[:, 9, 8] = np.asarray(field(lengths, gj)[2], dtype=float) / s_T
     Om = rpm_to_rad_s(rpm)

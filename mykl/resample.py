@@ -8,7 +8,8 @@ is read as a continuous blade:
   station*, and the density is linear between stations; an optional concentrated ``tip_mass``
   stays a point mass at the tip;
 * **bending stiffness**: ``ei_flat[j]`` (the segment inboard of station ``j``, the thesis layout of
-  `mykl.blade`) is the stiffness at that segment's midpoint, linear between midpoints;
+  `mykl.blade`) is the stiffness at that segment's midpoint, linear between midpoints (likewise every
+  per-segment field: ``ei_edge``, ``gj``, ``tension_radius``);
 * **twist**: linear between stations.
 
 `resample` puts ``segments + 1`` equally spaced stations from the root (hinge or clamp) station to
@@ -117,11 +118,12 @@ def resample(blade: Blade, segments: int, tip_mass: float = 0.0) -> Blade:
                "ei_edge": _segment_values(blade.ei_edge, old_r, new_r),
                "twist": np.interp(new_r, old_r, np.broadcast_to(blade.twist, old_r.shape)),
                "name": f"{blade.name} ({segments} segments)" if blade.name else f"{segments} segments"}
-    for key, kind in (("gj", "stiffness"), ("flap_inertia", "mass"), ("lag_inertia", "mass"), ("cg_offset", "linear")):
+    for key, kind in (("gj", "segment"), ("flap_inertia", "mass"), ("lag_inertia", "mass"), ("cg_offset", "linear"),
+                      ("tension_radius", "segment")):
         values = getattr(blade, key, None)
         if values is None:
             continue
         values = np.asarray(values, dtype=float)
-        changes[key] = (_segment_values(values, old_r, new_r) if kind == "stiffness"
+        changes[key] = (_segment_values(values, old_r, new_r) if kind == "segment"
                         else _redistribute(values, old_r, new_r) if kind == "mass" else np.interp(new_r, old_r, values))
     return blade.replace(**changes)

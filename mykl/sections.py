@@ -1,7 +1,7 @@
 """Optional section properties of a blade station: torsion, inertias, offsets, pitch link.
 
-The rules for the fields ``gj``, ``flap_inertia``, ``lag_inertia``, ``cg_offset`` and
-``pitch_link_stiffness`` of `mykl.Blade` (see `mykl.blade` for their layout and units), and
+The rules for the fields ``gj``, ``flap_inertia``, ``lag_inertia``, ``cg_offset``, ``tension_radius``
+and ``pitch_link_stiffness`` of `mykl.Blade` (see `mykl.blade` for their layout and units), and
 the combination of a concentrated tip mass with the tip station.
 """
 
@@ -15,7 +15,7 @@ from .checks import check_finite
 from .errors import BladeError, shown
 
 #: optional per-station section fields (torsion and offsets), None when not given
-SECTION_FIELDS = ("gj", "flap_inertia", "lag_inertia", "cg_offset")
+SECTION_FIELDS = ("gj", "flap_inertia", "lag_inertia", "cg_offset", "tension_radius")
 
 
 def given_sections(blade: Any) -> tuple[str, ...]:
@@ -36,6 +36,11 @@ def check_sections(arrays: dict[str, np.ndarray], radius: np.ndarray) -> None:
         if arrays["gj"][0] < 0:
             raise BladeError(f"gj: the root station's value {shown(arrays['gj'][0])} is negative "
                              "(it is unused, but must be >= 0)", field="gj", value=float(arrays["gj"][0]))
+    if "tension_radius" in arrays and np.any(arrays["tension_radius"] < 0):
+        j = int(np.argmin(arrays["tension_radius"]))
+        raise BladeError(f"tension_radius: station at radius {radius[j]:g} has a negative radius of gyration "
+                         f"{shown(arrays['tension_radius'][j])}; k_A is a length >= 0 (0: no trapeze effect)",
+                         field="tension_radius", value=float(arrays["tension_radius"][j]))
     for key in ("flap_inertia", "lag_inertia"):
         if key in arrays and np.any(arrays[key] < 0):
             j = int(np.argmin(arrays[key]))

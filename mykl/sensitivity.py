@@ -29,7 +29,8 @@ Parameters (`NAMES`):
   ``axis="torsion"`` and the flap-lag-torsion ``axis="coupled"`` (`mykl.sensitivity_torsion`: there
   ``d(omega^2)/d GJ_j = (phi_j - phi_{j-1})^2 / l_j`` for the mode normalised with the whole station
   mass matrix); a flap-lag-torsion result offers every name but ``"ei"``, a torsion result ``"gj"``, the
-  inertias, ``"pitch_link_stiffness"`` and ``"rpm"``;
+  inertias, ``"pitch_link_stiffness"``, ``"mass"`` (through the trapeze effect of
+  `mykl.Blade.tension_radius` only: zero without it) and ``"rpm"``;
 - ``"flap_inertia"``, ``"lag_inertia"``: d omega / d I_i of every station's section inertia about the elastic
   axis (rad/s per mass x length^2), (modes, stations): the rotary inertia of the bending analyses
   (`mykl.rotary`; flatwise sees only ``flap_inertia``, edgewise only ``lag_inertia``), the torsional inertia

@@ -4,7 +4,8 @@ The same first-order perturbation as `mykl.sensitivity`, for the lumped models o
 (Holzer) and `mykl.flt` (flap-lag-torsion): with the mode's station displacements
 ``q_n = (Z, theta_F, X, theta_E, phi)`` and the residual energy
 
-    R(p) = sum_segments [E_bend(p) + (GJ / l) (phi_out - phi_in)^2] + sum_stations q^T (K_p(p) - omega^2 M_p(p)) q,
+    R(p) = sum_segments [E_bend(p) + ((GJ + T k_A^2) / l) (phi_out - phi_in)^2]
+           + sum_stations q^T (K_p(p) - omega^2 M_p(p)) q,
 
 which is zero and stationary at the mode, ``d(omega^2)/dp = dR/dp / sum_stations q^T M_p q``: the mode
 normalised with the *whole* station mass matrix (translational mass, the cg offset's flap- and
@@ -32,9 +33,15 @@ exactly (``phi_root`` the mode's twist at the root station): ``"pitch_link_stiff
 length / rad), (modes,). A mode that does not twist the root does not feel the link. A root clamped in pitch
 (``k_p = inf``) has no derivative: an `InputError` (give a finite stiffness).
 
-The uncoupled torsion analysis depends on ``gj``, the inertias, the pitch link and the rotor speed only (the
-propeller moment ``Omega^2 (I_lag - I_flap) cos 2 theta``): it offers ``"gj"``, the inertias,
-``"pitch_link_stiffness"`` and ``"rpm"``.
+The trapeze effect (`mykl.Blade.tension_radius`, `mykl.torsion.segment_gj`) adds ``T_j k_A,j^2`` to a segment's
+``GJ``, with ``T_j = Omega^2 sum m_i r_i`` over the stations outboard of it (Eq. 24): a station mass stiffens the
+torsion of every segment inboard of it, and the stiffness grows with ``Omega^2``; both derivatives include it,
+exactly (``dR/dT_j = k_A,j^2 (phi_j - phi_{j-1})^2 / l_j``).
+
+The uncoupled torsion analysis depends on ``gj``, the inertias, the pitch link and the rotor speed (the
+propeller moment ``Omega^2 (I_lag - I_flap) cos 2 theta``), and on the station masses through the trapeze
+effect only: it offers ``"gj"``, the inertias, ``"pitch_link_stiffness"``, ``"mass"`` (exactly zero for a blade
+without ``tension_radius``) and ``"rpm"``.
 """
 
 from __future__ import annotations
@@ -51,7 +58,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from .results import ModalResult
 
 #: the parameters of each analysis (see `mykl.sensitivity.NAMES` for their meaning)
-TORSION_NAMES = ("gj", "flap_inertia", "lag_inertia", "pitch_link_stiffness", "rpm")
+TORSION_NAMES = ("gj", "flap_inertia", "lag_inertia", "pitch_link_stiffness", "mass", "rpm")
 FLT_NAMES = ("mass", "ei_flat", "ei_edge", "gj", "flap_inertia", "lag_inertia", "pitch_link_stiffness",
              "hinge_offset", "rpm")
 INERTIAS = ("flap_inertia", "lag_inertia")
@@ -71,6 +78,12 @@ def _gj(result: ModalResult, twist: np.ndarray, modal_mass: np.ndarray) -> np.nd
     return out
 
 
+def _trapeze_slope(blade: Blade, twist: np.ndarray) -> np.ndarray:
+    """``dR/dT_j = k_A,j^2 (phi_j - phi_{j-1})^2 / l_j`` of every segment (modes, segments), root first: the
+    residual's change per unit tension of a segment through the trapeze effect (zeros without it)."""
+    return blade.section("tension_radius")[1:] ** 2 / blade.segment_lengths * np.diff(twist, axis=-1) ** 2
+
+
 def _pitch_link(result: ModalResult, twist: np.ndarray, modal_mass: np.ndarray) -> np.ndarray:
     """d(omega^2)/d k_p = phi_root^2 / modal mass, (modes,); refused for a root clamped in pitch."""
     from .sections import finite_pitch_link
@@ -83,10 +96,11 @@ def torsion_sensitivity(result: ModalResult, name: str) -> np.ndarray:
     """d omega / dp of an uncoupled torsion result (``axis="torsion"``): "gj", the inertias,
     "pitch_link_stiffness" or "rpm", exact."""
     if name not in TORSION_NAMES:
-        raise InputError(f"name: the uncoupled torsion analysis depends on gj, the section inertias, the pitch link "
-                         f"and the rotor speed only, not on {name!r}; use {', '.join(map(repr, TORSION_NAMES))} "
-                         "(axis='coupled' for the mass and the bending stiffnesses)", field="name", value=name)
-    from .torsion import propeller_stiffness
+        raise InputError(f"name: the uncoupled torsion analysis depends on gj, the section inertias, the pitch link, "
+                         f"the rotor speed and (through the trapeze effect) the masses only, not on {name!r}; use "
+                         f"{', '.join(map(repr, TORSION_NAMES))} (axis='coupled' for the bending stiffnesses)",
+                         field="name", value=name)
+    from .torsion import propeller_stiffness, trapeze_per_omega2
 
     blade = result.blade
     phi = result.shapes.twist
@@ -96,6 +110,11 @@ def torsion_sensitivity(result: ModalResult, name: str) -> np.ndarray:
         return _per_omega(result, _gj(result, phi, modal_mass))
     if name == "pitch_link_stiffness":
         return _per_omega(result, _pitch_link(result, phi, modal_mass))
+    if name == "mass":  # a station mass tensions every segment inboard of it: dT_j/dm_i = Omega^2 r_i (j <= i)
+        d = np.zeros(phi.shape)
+        Om2 = rpm_to_rad_s(result.rpm) ** 2
+        d[:, 1:] = Om2 * blade.radius[1:] * np.cumsum(_trapeze_slope(blade, phi), axis=1)
+        return _per_omega(result, d / modal_mass[:, None])
     if name in INERTIAS:  # I enters the inertia I_flap + I_lag and the propeller moment, both linearly
         from .derivation_torsion import numeric_propeller
 
@@ -103,10 +122,12 @@ def torsion_sensitivity(result: ModalResult, name: str) -> np.ndarray:
         angle = np.deg2rad(blade.twist + result.pitch)
         dp = numeric_propeller()(rpm_to_rad_s(result.rpm), unit["flap_inertia"], unit["lag_inertia"], angle)
         return _per_omega(result, (dp[None, :] - result.omega[:, None] ** 2) * phi**2 / modal_mass[:, None])
-    # P = Omega^2 p(theta): d(omega^2)/d RPM = sum p phi^2 / modal mass * d(Omega^2)/d RPM
+    # P = Omega^2 p(theta) and T k_A^2 = Omega^2 t: d(omega^2)/d RPM = (sum p phi^2 + sum t dphi^2 / l) / modal mass
+    # * d(Omega^2)/d RPM
     p = propeller_stiffness(blade, 1.0, result.pitch)
+    t = trapeze_per_omega2(blade) / blade.segment_lengths * np.diff(phi, axis=1) ** 2
     d_om2 = 2.0 * result.rpm * RPM_TO_RAD_S**2
-    return _per_omega(result, np.sum(p * phi**2, axis=1) / modal_mass * d_om2)
+    return _per_omega(result, (np.sum(p * phi**2, axis=1) + np.sum(t, axis=1)) / modal_mass * d_om2)
 
 
 # ------------------------------------------------------------------ flap-lag-torsion
@@ -153,8 +174,11 @@ def _bending_energies(blade: Blade, rpm: float, pitch: float, q: np.ndarray) -> 
 def _residual(blade: Blade, result: ModalResult, q: np.ndarray, rpm: float) -> np.ndarray:
     """The parameter-dependent part of ``x^T (K - omega^2 M) x`` (physical), (modes,): the root springs and
     the pitch link are left out (no parameter moves them)."""
+    from .torsion import segment_gj
+
     k_form, m_form = _station_forms(blade, rpm, result.pitch, q)
-    torsion = blade.gj[1:, None] / blade.segment_lengths[:, None] * np.diff(q[..., 4], axis=1).T ** 2
+    gj = segment_gj(blade, rpm_to_rad_s(rpm))
+    torsion = gj[:, None] / blade.segment_lengths[:, None] * np.diff(q[..., 4], axis=1).T ** 2
     return (_bending_energies(blade, rpm, result.pitch, q).sum(axis=0) + torsion.sum(axis=0)
             + (k_form - result.omega**2 * m_form).sum(axis=0))
 
@@ -190,6 +214,7 @@ def _mass(result: ModalResult, q: np.ndarray, step: float) -> np.ndarray:
     d = _inertia(result, q, "mass")  # dK_p/dm, dM_p/dm (linear in m)
     system, x = _bending(blade, result.rpm, result.pitch, q)
     _, slope, _ = _segment_energy_and_slope(blade, result.rpm, "coupled", result.pitch, system, x, step)
+    slope = slope + _trapeze_slope(blade, q[..., 4]).T  # (segments, modes): the tension's work on the twist
     Om2 = (result.rpm * RPM_TO_RAD_S) ** 2
     d[:, 1:] += (Om2 * blade.radius[1:, None] * np.cumsum(slope, axis=0)).T
     return d

@@ -10,7 +10,10 @@ twist) is carried from the free tip to the root by the point and field relations
     T_n   = T_{n+1} + (I omega^2 - P) phi_n        (point: the station's inertia)
 
 with the propeller moment ``P = Omega^2 (I_lag - I_flap) cos 2 theta`` (``theta`` the
-station's twist plus the pitch). The root condition is ``phi = 0`` (clamped in pitch) or
+station's twist plus the pitch). A segment's ``GJ`` is its torsional stiffness plus the trapeze effect
+``T k_A^2`` of its centrifugal tension ``T`` (thesis Eq. 24) when the blade gives ``tension_radius``
+(`segment_gj`; Houbolt and Brooks, NACA Report 1346, 1958: the tension's resultant tilts with the
+twist of the fibres at ``k_A`` from the elastic axis). The root condition is ``phi = 0`` (clamped in pitch) or
 ``T = k_p phi`` (the pitch link).
 
 The count of natural frequencies below a trial ``omega`` is exact (Wittrick-Williams): the
@@ -49,6 +52,24 @@ def require_torsion(blade: Blade) -> None:
                          field="lag_inertia")
 
 
+def trapeze_per_omega2(blade: Blade) -> np.ndarray:
+    """``T k_A^2 / Omega^2`` of each segment, root first (force x length^2 per (rad/s)^2, zeros without
+    ``tension_radius``): the trapeze effect's torsional stiffness per ``Omega^2`` (the lumped tension,
+    ``T = Omega^2 sum m r`` outboard, Eq. 24, is exactly proportional to ``Omega^2``)."""
+    from .transfer import tensions
+
+    return tensions(blade, 1.0)[::-1] * blade.section("tension_radius")[1:] ** 2
+
+
+def segment_gj(blade: Blade, Omega: float) -> np.ndarray:
+    """The torsional stiffness of each segment at ``Omega`` (rad/s), root first (force x length^2):
+    ``GJ + T k_A^2``, the blade's ``gj`` stiffened by the trapeze effect of the centrifugal tension."""
+    gj = blade.gj[1:]
+    if blade.tension_radius is None:
+        return gj
+    return gj + Omega**2 * trapeze_per_omega2(blade)
+
+
 def propeller_stiffness(blade: Blade, Omega: float, pitch: float) -> np.ndarray:
     """``P = Omega^2 (I_lag - I_flap) cos 2 theta`` of each station, root first (force x length / rad)."""
     fn = numeric_propeller()
@@ -83,7 +104,7 @@ def build(blade: Blade, rpm: float, pitch: float = 0.0) -> TorsionChain:
     require_torsion(blade)
     pitch = check_finite("pitch", pitch)
     Omega = rpm_to_rad_s(rpm)
-    gj = blade.gj[1:]
+    gj = segment_gj(blade, Omega)
     k_ref = float(np.mean(gj / blade.segment_lengths))
     field, _ = numeric_matrices()
     flexibility = -np.asarray(field(blade.segment_lengths, gj)[2], dtype=float) * k_ref

@@ -153,7 +153,7 @@ def test_uniform_clamped_free_rod_converges_to_the_continuum_gj_sensitivity():
 
 def test_names_each_analysis_does_not_offer_are_refused():
     rod = _uniform(8)
-    for blade, axis, name in ((rod, "torsion", "mass"), (rod, "torsion", "ei"), (rod, "coupled", "ei"),
+    for blade, axis, name in ((rod, "torsion", "hinge_offset"), (rod, "torsion", "ei"), (rod, "coupled", "ei"),
                               (mykl.h3(), "flatwise", "gj")):
         with pytest.raises(mykl.InputError) as exc:
             mykl.solve(blade, 100.0, axis, modes=2).sensitivity(name)
