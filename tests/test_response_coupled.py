@@ -86,7 +86,60 @@ def test_untwisted_coupled_response_is_the_flatwise_plus_the_edgewise_response(r
                                atol=1e-9 * r.dissipation.max())
 
 
+# ------------------------------------------------------------------ static: the continuously twisted cantilever
+@pytest.mark.parametrize("direction", [0, 1])
+def test_static_tip_load_on_a_twisted_cantilever_converges_at_second_order_to_the_continuous_beam(direction):
+    """A cantilever of length L, linear twist beta(r) = 60 deg r / L, tip force P in +Z (or +X). The continuous
+    beam's curvatures are the rotor-axis flexibilities (thesis Eqs. 15-23: v_zz = V s^2 + v c^2,
+    v_xx = V c^2 + v s^2, v_zx = (V - v) s c, v = 1/EI_F, V = 1/EI_E) times the moment P (L - r), so
+    Z_tip = P int (L - r)^2 v_zz dr and X_tip = P int (L - r)^2 v_zx dr (tip force in Z), by quadrature. The
+    lumped segments hold their midpoint angle: the error falls as h^2."""
+    from scipy.integrate import quad
+
+    L, ei_f, ei_e, P = 10.0, 1e3, 8e3, 1.0
+
+    def flexibility(r):
+        b = math.radians(60.0 * r / L)
+        s, c = math.sin(b), math.cos(b)
+        zz, xx, zx = s**2 / ei_e + c**2 / ei_f, c**2 / ei_e + s**2 / ei_f, (1 / ei_e - 1 / ei_f) * s * c
+        return np.array([[zz, zx], [zx, xx]])
+
+    exact = np.array([quad(lambda r, k=k: P * (L - r) ** 2 * flexibility(r)[k, direction], 0, L, epsabs=0,
+                           epsrel=1e-13)[0] for k in (0, 1)])
+    tips = []
+    for n in (10, 20, 40, 80):
+        blade = mykl.Blade.uniform(L, segments=n, mass_per_length=1.0, ei_flat=ei_f, ei_edge=ei_e, twist=60.0)
+        load = np.zeros((n + 1, 2))
+        load[-1, direction] = P
+        tip = respond(blade, 0.0, load, harmonic=0, axis="coupled").tip
+        assert np.abs(tip.imag).max() < 1e-15
+        tips.append(tip.real)
+    errors = np.abs(np.array(tips) - exact)
+    order = np.log2(errors[:-1] / errors[1:])
+    np.testing.assert_allclose(order, 2.0, atol=0.02)
+    richardson = (4 * tips[-1] - tips[-2]) / 3  # the h^2 term removed: what is left is O(h^4), (1/80)^4 = 2.4e-8
+    np.testing.assert_allclose(richardson, exact, rtol=0, atol=1e-7 * np.abs(exact).max())
+
+
 # ------------------------------------------------------------------ 2. twisted, undamped: independent models
+def test_fine_twisted_blade_response_is_backward_stable_in_the_assembled_system():
+    """300 stations: the assembled system's condition number is ~1e13 here, so two solutions can differ by
+    cond x eps in their digits; what the chain must do is solve it to rounding: the relative residual
+    |A x - F| / (|A| |x|) of its states in the scaled assembled system is a few eps (as LAPACK's own is)."""
+    blade = mykl.h3().resample(300)
+    r_ = blade.radius
+    blade = blade.replace(twist=-12.0 * (r_ - r_[0]) / (r_[-1] - r_[0]), lag_spring=2e5)
+    load = _both(blade)
+    r = respond(blade, RPM, load, harmonic=3.4, axis="coupled", pitch=8.0)
+    system = assemble(blade, RPM, "coupled", pitch=8.0)
+    values = {"Z": (r.deflection, 0), "X": (r.deflection, 1), "theta_F": (r.slope, 0), "theta_E": (r.slope, 1)}
+    x = np.array([values[n][0][s, values[n][1]] for s, n in system.dofs]) * system.dof_scale
+    F = np.array([load[s, 1] if n == "X" else load[s, 0] if n == "Z" else 0.0 for s, n in system.dofs])
+    A = system.K_scaled - r.omega**2 * system.M_scaled
+    residual = np.linalg.norm(A @ x - system.force_scale * F / system.dof_scale)
+    assert residual / (np.linalg.norm(A, 2) * np.linalg.norm(x)) < 100 * np.finfo(float).eps
+
+
 @pytest.mark.parametrize("n, pitch", [(0.0, 0.0), (1.0, 8.0), (3.4, 8.0)])
 def test_twisted_response_equals_the_direct_solve_of_the_assembled_lumped_system(n, pitch):
     """Twisted hinged H-3 with a lag spring, undamped: the chain against (K - w^2 M) x = F of `mykl.eigen`
