@@ -104,7 +104,27 @@ class Setup:
 
 
 def setup(blade: Blade, rpm: float, axis: str, damping: float, pitch: float = 0.0) -> Setup:
-    """The `Setup` of ``blade`` at ``rpm`` for ``axis`` with loss factor ``damping`` (``pitch`` deg, coupled)."""
+    """The frequency-independent part of a forced response.
+
+    Parameters
+    ----------
+    blade : Blade
+        The blade (any units), with its root hardware.
+    rpm : float
+        Rotor speed, RPM.
+    axis : {"flatwise", "edgewise", "coupled"}
+    damping : float
+        Structural loss factor ``g >= 0``: every principal bending stiffness becomes ``EI (1 + i g)``.
+    pitch : float
+        Collective pitch, degrees, added to the twist (coupled only; another axis with a nonzero pitch is an
+        `InputError`).
+
+    Returns
+    -------
+    Setup
+        The chain (`mykl.transfer.build`: masses, ``Omega^2`` shift, scaling, rotary inertia), the complex
+        scaled field matrices, and the root springs and dampers of each direction.
+    """
     pitch = check_pitch(pitch, "coupled")
     if pitch != 0.0 and axis != "coupled":
         raise InputError(f"pitch: {pitch:g} deg given for the {axis} response, which has no principal-axis angle; "
@@ -183,10 +203,28 @@ def _root_unknowns(B: np.ndarray, Q: np.ndarray, p: np.ndarray, w: np.ndarray) -
 
 
 def states(setup: Setup, w: np.ndarray, force: np.ndarray) -> np.ndarray:
-    """Complex states (N, n_st, D), root first, physical units, for the frequencies ``w`` (rad/s).
+    """The steady harmonic states of the analysed blade at every station (see the module docstring).
 
-    ``force`` (n_st, n_dir) complex station loads of the analysed part, tip first: flatwise (+Z) in
-    column 0 and edgewise (+X) in column 1 (coupled), or the one direction's (uncoupled).
+    Parameters
+    ----------
+    setup : Setup
+        From `setup`.
+    w : numpy.ndarray, (N,)
+        Excitation frequencies, rad/s (all solved at once).
+    force : numpy.ndarray, (n_st, n_dir) complex
+        Station loads of the analysed part, tip first, in the blade's force unit: flatwise (+Z) in
+        column 0 and edgewise (+X) in column 1 (coupled), or the one direction's (uncoupled).
+
+    Returns
+    -------
+    numpy.ndarray, (N, n_st, D) complex
+        The states ``[S, M, theta, Z]`` (coupled ``[S_F, M_F, th_F, Z, S_E, M_E, th_E, X]``) per frequency
+        and station, root first, in the blade's units (force, force*length, rad, length).
+
+    Raises
+    ------
+    InputError
+        (field ``harmonic``) where a frequency is a natural frequency of the undamped blade.
     """
     D, N = setup.dim, w.size
     w2 = w**2

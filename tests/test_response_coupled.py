@@ -266,6 +266,18 @@ def test_sweep_equals_respond_at_each_frequency():
         np.testing.assert_allclose(s.root_moment[k], r.root_moment, rtol=1e-13)
 
 
+def test_undamped_coupled_resonance_is_refused_not_returned_as_a_huge_number():
+    """At each of the pitched, twisted H-3's lowest coupled natural frequencies (`mykl.solve`) the undamped
+    response is unbounded: refused, naming the frequency."""
+    blade = _twisted_h3()
+    modes = mykl.solve(blade, RPM, axis="coupled", modes=4, pitch=8.0)
+    for w in modes.omega:
+        with pytest.raises(mykl.InputError) as exc:
+            respond(blade, RPM, _both(blade), omega=w, axis="coupled", pitch=8.0)
+        assert exc.value.field == "harmonic" and "natural frequency" in str(exc.value)
+    respond(blade, RPM, _both(blade), omega=modes.omega[1], axis="coupled", pitch=8.0, damping=0.01)  # damped: fine
+
+
 # ------------------------------------------------------------------ results and hub loads
 def test_coupled_result_is_read_only_labelled_and_plots():
     import matplotlib
