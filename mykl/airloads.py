@@ -100,13 +100,16 @@ class Airloads:
         return np.arange(self.flatwise.shape[0])
 
     def harmonic(self, n: int, axis: str = "flatwise") -> np.ndarray:
-        """Station loads of harmonic ``n`` (0 = mean) in ``axis`` ("flatwise" or "edgewise")."""
+        """Station loads of harmonic ``n`` (0 = mean) in ``axis``: "flatwise" or "edgewise" (n_stations,), or
+        "coupled" (n_stations, 2), the columns [flatwise, edgewise], as `mykl.respond` takes them coupled."""
         top = self.flatwise.shape[0] - 1
         if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or not 0 <= n <= top:
             raise InputError(f"n: {shown(n)} is not a computed harmonic; give an integer 0..{top}", field="n",
                              value=n)
-        if axis not in ("flatwise", "edgewise"):
-            raise InputError(f"axis: {shown(axis)}; use 'flatwise' or 'edgewise'", field="axis", value=axis)
+        if axis not in ("flatwise", "edgewise", "coupled"):
+            raise InputError(f"axis: {shown(axis)}; use 'flatwise', 'edgewise' or 'coupled'", field="axis", value=axis)
+        if axis == "coupled":
+            return readonly(np.stack([self.flatwise[n], self.edgewise[n]], axis=1))
         return (self.flatwise if axis == "flatwise" else self.edgewise)[n]
 
     def __repr__(self) -> str:

@@ -278,6 +278,20 @@ def test_undamped_coupled_resonance_is_refused_not_returned_as_a_huge_number():
     respond(blade, RPM, _both(blade), omega=modes.omega[1], axis="coupled", pitch=8.0, damping=0.01)  # damped: fine
 
 
+def test_blade_element_loads_drive_the_coupled_response_in_both_columns():
+    """`Airloads.harmonic(n, "coupled")` is the pair [flatwise, edgewise] of the same harmonic; on the untwisted
+    H-3 at zero pitch its coupled response is the two uncoupled responses."""
+    h3 = mykl.h3()
+    loads = airloads.blade_element(h3, RPM, chord=18.25, advance_ratio=0.25, theta1s=-4.0, inflow=[0.05, 0.01])
+    pair = loads.harmonic(1, "coupled")
+    np.testing.assert_array_equal(pair, np.stack([loads.harmonic(1), loads.harmonic(1, "edgewise")], axis=1))
+    r = respond(h3, RPM, pair, harmonic=1, axis="coupled", damping=0.02)
+    for k, axis in enumerate(("flatwise", "edgewise")):
+        single = respond(h3, RPM, pair[:, k], harmonic=1, axis=axis, damping=0.02)
+        np.testing.assert_allclose(r.deflection[:, k], single.deflection, rtol=0,
+                                   atol=1e-10 * np.abs(single.deflection).max())
+
+
 # ------------------------------------------------------------------ results and hub loads
 def test_coupled_result_is_read_only_labelled_and_plots():
     import matplotlib
