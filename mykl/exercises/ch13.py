@@ -2,8 +2,8 @@
 
 Expected values are computed at run time by `mykl.solve(..., axis="torsion")` on the small
 blades defined here (the notebook builds the same ones with `exercise_bar`), inch-pound-second,
-frequencies in rad/s; the strip of the last exercise is Epps & Chandra's
-(`mykl.beams.epps_chandra_1996`), its frequency in Hz as measured.
+frequencies in rad/s; the strip of the last exercises is Epps & Chandra's
+(`mykl.beams.epps_chandra_1996`), its frequency in Hz as measured (with and without the trapeze effect).
 """
 
 from __future__ import annotations
@@ -57,6 +57,23 @@ def _strip_first_torsion(rpm: float) -> float:
                     "omega^2.": lambda: _strip_first_torsion(0.0)})
 def _strip_torsion_750() -> float:
     return _strip_first_torsion(STRIP_RPM)
+
+
+def _strip_trapeze(rpm: float) -> float:
+    """First torsion frequency (Hz) of the strip with the trapeze effect (``tension_radius`` of its thin
+    rectangle, ``k_A^2 = (b^2 + h^2) / 12``), 400 segments."""
+    strip = epps_chandra_1996()
+    blade = strip.blade(400)
+    k_a = math.sqrt((strip.beam["width"] ** 2 + strip.beam["thickness"] ** 2) / 12)
+    return float(solve(blade.replace(tension_radius=[k_a] * blade.n_stations), rpm, axis="torsion",
+                       modes=1).hz[0])
+
+
+@exercise("13.strip_trapeze_750", rtol=1e-4, unit="Hz",
+          mistakes={"That is the strip without the trapeze effect: give the blade tension_radius = "
+                    "sqrt((b^2 + h^2) / 12) at every station.": lambda: _strip_first_torsion(STRIP_RPM)})
+def _strip_trapeze_750() -> float:
+    return _strip_trapeze(STRIP_RPM)
 
 
 @exercise("13.link_five_percent", rtol=1e-6, unit="lbf in/rad")
