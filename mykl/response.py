@@ -119,7 +119,7 @@ def _solve(blade: Any, rpm: Any, load: Any, harmonic: Any, axis: str, damping: A
     w = _frequencies(harmonic, rpm, omega)
     chain = setup(blade, rpm, axis, g, pitch)
     part = force[chain.first:][::-1]
-    result = states(chain, w, part.reshape(part.shape[0], -1))
+    result = states(chain, w, part.reshape(part.shape[0], -1), "harmonic" if omega is None else "omega")
     result = _with_hub(result, blade, force, chain.first)
     return blade, rpm, w, force, result, chain
 
@@ -243,8 +243,9 @@ class Response:
     def __repr__(self) -> str:
         u = self.blade.units
         force, length = label(u, "force"), label(u, "length")
+        at = f"{self.harmonic:g}/rev = " if math.isfinite(self.harmonic) else ""  # at rest: rad/s only
         head = (f"Response({self.blade.name or 'blade'}, {self.axis}, {self.rpm:g} RPM, "
-                f"{self.harmonic:g}/rev = {self.omega:.4g} rad/s, g = {self.damping:g}: ")
+                f"{at}{self.omega:.4g} rad/s, g = {self.damping:g}: ")
         if self.axis == "coupled":
             tip, shear = self.tip, self.root_shear
             return (head + f"tip Z {abs(tip[0]):.4g}, X {abs(tip[1]):.4g} {length}; root shear Z "

@@ -186,8 +186,9 @@ def root_rows(setup: Setup, w: np.ndarray) -> np.ndarray:
     return B
 
 
-def _root_unknowns(B: np.ndarray, Q: np.ndarray, p: np.ndarray, w: np.ndarray) -> np.ndarray:
-    """The root unknowns ``x`` (N, d) of ``B (p + Q x) = 0``; an unbounded (resonant) response is refused."""
+def _root_unknowns(B: np.ndarray, Q: np.ndarray, p: np.ndarray, w: np.ndarray, field: str) -> np.ndarray:
+    """The root unknowns ``x`` (N, d) of ``B (p + Q x) = 0``; an unbounded (resonant) response is refused,
+    naming ``field`` (the argument that gave the frequencies)."""
     G = B @ Q
     rhs = -np.einsum("nij,nj->ni", B, p)
     with np.errstate(all="ignore"):
@@ -196,13 +197,13 @@ def _root_unknowns(B: np.ndarray, Q: np.ndarray, p: np.ndarray, w: np.ndarray) -
     bad = ~finite | (sv[:, -1] <= 1e3 * np.finfo(float).eps * sv[:, 0])
     if np.any(bad):
         at = float(w[np.flatnonzero(bad)[0]])
-        raise InputError(f"harmonic: the excitation at {at:g} rad/s is a natural frequency of the undamped blade "
+        raise InputError(f"{field}: the excitation at {at:g} rad/s is a natural frequency of the undamped blade "
                          "(or the blade is a mechanism at rest), so the response is unbounded; add damping or "
-                         "move the frequency", field="harmonic", value=at)
+                         "move the frequency", field=field, value=at)
     return np.linalg.solve(G, rhs[..., None])[..., 0]
 
 
-def states(setup: Setup, w: np.ndarray, force: np.ndarray) -> np.ndarray:
+def states(setup: Setup, w: np.ndarray, force: np.ndarray, field: str = "harmonic") -> np.ndarray:
     """The steady harmonic states of the analysed blade at every station (see the module docstring).
 
     Parameters
@@ -214,6 +215,8 @@ def states(setup: Setup, w: np.ndarray, force: np.ndarray) -> np.ndarray:
     force : numpy.ndarray, (n_st, n_dir) complex
         Station loads of the analysed part, tip first, in the blade's force unit: flatwise (+Z) in
         column 0 and edgewise (+X) in column 1 (coupled), or the one direction's (uncoupled).
+    field : str
+        The argument that gave the frequencies ("harmonic" or "omega"), named by a refusal.
 
     Returns
     -------
@@ -224,7 +227,7 @@ def states(setup: Setup, w: np.ndarray, force: np.ndarray) -> np.ndarray:
     Raises
     ------
     InputError
-        (field ``harmonic``) where a frequency is a natural frequency of the undamped blade.
+        (``field``) where a frequency is a natural frequency of the undamped blade.
     """
     D, N = setup.dim, w.size
     w2 = w**2
@@ -245,7 +248,7 @@ def states(setup: Setup, w: np.ndarray, force: np.ndarray) -> np.ndarray:
             W = np.concatenate([Q, p[:, :, None]], axis=2)
             kept.append(W)
             steps.append((R, c))
-    x = _root_unknowns(root_rows(setup, w), W[:, :, :d], W[:, :, d], w)
+    x = _root_unknowns(root_rows(setup, w), W[:, :, :d], W[:, :, d], w, field)
     n_st = len(kept)
     out = np.empty((N, n_st, D), dtype=complex)
     for i in range(n_st - 1, -1, -1):

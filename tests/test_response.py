@@ -229,7 +229,16 @@ def test_undamped_resonance_is_refused_not_returned_as_a_huge_number():
     w1 = mykl.solve(blade, 0.0, "flatwise", modes=1).omega[0]
     with pytest.raises(mykl.InputError) as exc:
         respond(blade, 0.0, airloads.uniform(blade, 1.0), omega=w1)
+    assert exc.value.field == "omega" and str(exc.value).startswith("omega: ")  # the argument the user gave
+    # rotating, at an n/rev that is a natural frequency: the refusal names the harmonic
+    rpm = 300.0
+    n = mykl.solve(blade, rpm, "flatwise", modes=1).omega[0] / (rpm * math.pi / 30)
+    with pytest.raises(mykl.InputError) as exc:
+        respond(blade, rpm, airloads.uniform(blade, 1.0), harmonic=n)
     assert exc.value.field == "harmonic"
+    # at rest the result's repr gives the frequency in rad/s only (no n/rev at 0 RPM)
+    text = repr(respond(blade, 0.0, airloads.uniform(blade, 1.0), omega=0.5 * w1))
+    assert "nan" not in text and f"{0.5 * w1:.4g} rad/s" in text
 
 
 def test_result_is_read_only_labelled_and_plots():

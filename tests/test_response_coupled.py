@@ -274,7 +274,7 @@ def test_undamped_coupled_resonance_is_refused_not_returned_as_a_huge_number():
     for w in modes.omega:
         with pytest.raises(mykl.InputError) as exc:
             respond(blade, RPM, _both(blade), omega=w, axis="coupled", pitch=8.0)
-        assert exc.value.field == "harmonic" and "natural frequency" in str(exc.value)
+        assert exc.value.field == "omega" and "natural frequency" in str(exc.value)
     respond(blade, RPM, _both(blade), omega=modes.omega[1], axis="coupled", pitch=8.0, damping=0.01)  # damped: fine
 
 
