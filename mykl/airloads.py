@@ -38,7 +38,7 @@ from typing import Any
 import numpy as np
 
 from .blade import Blade, resolve
-from .checks import check_finite, check_positive, rad_s_to_cpm, rpm_to_rad_s, speed_of
+from .checks import as_complex_array, check_finite, check_positive, rad_s_to_cpm, rpm_to_rad_s, speed_of
 from .errors import InputError, shown
 from .response import readonly
 from .units import IPS_TO_SI, label
@@ -136,9 +136,8 @@ class Airloads:
 
 
 def _inflow(inflow: Any) -> np.ndarray:
-    coeffs = np.atleast_1d(np.asarray(inflow, dtype=complex)) if not isinstance(inflow, (str, bytes, bool)) \
-        else None
-    if coeffs is None or coeffs.ndim != 1 or not np.all(np.isfinite(coeffs)):
+    coeffs = as_complex_array("inflow", inflow)
+    if not np.all(np.isfinite(coeffs)) or coeffs.size == 0:
         raise InputError(f"inflow: {shown(inflow)} is not an inflow ratio (a number, or complex harmonics "
                          "[lambda_0, lambda_1, ...])", field="inflow", value=inflow)
     return coeffs

@@ -160,9 +160,10 @@ class Blade:
         arrays, seg = checked_stations(arrays)
         check_sections(arrays, arrays["radius"])
         object.__setattr__(self, "pitch_link_stiffness", pitch_link(self.pitch_link_stiffness))
-        if self.nominal_rpm is not None:
-            check_rpm(self.nominal_rpm, "nominal_rpm")
-        check_hinge(self.hinge_offset, self.root, arrays["radius"])
+        if self.nominal_rpm is not None:  # stored as the float checked (not a caller's array or a NumPy scalar)
+            object.__setattr__(self, "nominal_rpm", check_rpm(self.nominal_rpm, "nominal_rpm"))
+        if self.hinge_offset is not None:
+            object.__setattr__(self, "hinge_offset", check_hinge(self.hinge_offset, self.root, arrays["radius"]))
         for key, value in check_hardware(self.root, arrays["radius"], self.flap_spring, self.lag_spring,
                                          self.lag_damper, self.lag_hinge_offset).items():
             object.__setattr__(self, key, value)

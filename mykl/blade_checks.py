@@ -142,9 +142,10 @@ def _check_physics(arrays: dict[str, np.ndarray]) -> None:
     _check_magnitudes("twist", arrays["twist"], radius, "twist", zero_ok=True)
 
 
-def check_hinge(hinge_offset: Any, root: str, radius: np.ndarray) -> None:
+def check_hinge(hinge_offset: Any, root: str, radius: np.ndarray) -> float | None:
+    """The hinge offset as a float (None if not given), or an InputError: a hinged blade's innermost station."""
     if hinge_offset is None:
-        return
+        return None
     if root != "hinged":
         raise InputError("hinge_offset: given for a hingeless blade; a hingeless blade is clamped at its "
                          "innermost station and has no hinge", field="hinge_offset", value=hinge_offset)
@@ -154,6 +155,7 @@ def check_hinge(hinge_offset: Any, root: str, radius: np.ndarray) -> None:
             f"hinge_offset: no station at the hinge radius {e:g} (the innermost station is at {radius[0]:g}); "
             "the hinge is the innermost station, so add a station at the hinge radius or correct hinge_offset",
             field="hinge_offset", value=hinge_offset)
+    return e
 
 
 

@@ -96,14 +96,30 @@ def _fail(path: Path, line: int | None, field: str, text: str, value: Any = None
     return InputError(f"{field}: {where}: {text}", field=field, value=value)
 
 
+def _float(token: str) -> float:
+    """A Fortran number as BModes reads it: ``1.0e3``, ``1.0E3``, or the double-precision ``1.0D3``/``1.0d+03``
+    (a ValueError for anything else, including Python-only spellings such as ``1_000``)."""
+    if "_" in token:
+        raise ValueError(token)
+    return float(token.replace("d", "e").replace("D", "e"))
+
+
 def _number(path: Path, line: int, field: str, token: str) -> float:
     try:
-        v = float(token.replace("d", "e").replace("D", "e"))
+        v = _float(token)
     except ValueError:
         raise _fail(path, line, field, f"{token!r} is not a number", token) from None
     if not math.isfinite(v):
         raise _fail(path, line, field, f"{token!r} is not a finite number", token)
     return v
+
+
+def _count(path: Path, line: int, field: str, token: str) -> int:
+    """A count (``nselt``, ``n_secs``): a whole number >= 1, else an InputError naming the line."""
+    v = _number(path, line, field, token)
+    if v != int(v) or v < 1:
+        raise _fail(path, line, field, f"{token!r} is not a count; give a whole number >= 1", token)
+    return int(v)
 
 
 def _read_main(path: Path) -> tuple[dict[str, Any], dict[str, int], np.ndarray]:
@@ -129,10 +145,11 @@ def _read_main(path: Path) -> tuple[dict[str, Any], dict[str, int], np.ndarray]:
         if field not in values:
             raise _fail(path, None, field, f"the deck has no '{field}' line (a value followed by the label "
                         f"'{field}'); is it a BModes .bmi main input file?")
+    nselt = _count(path, lines["nselt"], "nselt", values["nselt"])
     for field in MAIN_FIELDS:
         if field != "sec_props_file":
             values[field] = _number(path, lines[field], field, values[field])
-    el_loc, lines["el_loc"] = _el_loc(rows, lines["nselt"], int(values["nselt"]), path)
+    el_loc, lines["el_loc"] = _el_loc(rows, lines["nselt"], nselt, path)
     return values, lines, el_loc
 
 
@@ -140,7 +157,7 @@ def _el_loc(rows: list[str], after: int, nselt: int, path: Path) -> tuple[np.nda
     """The first line after ``nselt`` holding nselt + 1 numbers (the element nodes), and its line number."""
     for n in range(after, len(rows)):
         try:
-            numbers = [float(t) for t in rows[n].split()[: nselt + 1]]
+            numbers = [_float(t) for t in rows[n].split()[: nselt + 1]]
         except ValueError:
             continue
         if len(numbers) == nselt + 1:
@@ -158,11 +175,12 @@ def _read_sections(path: Path, owner: Path, line: int) -> tuple[dict[str, np.nda
         tokens = text.split()
         if n_secs is None:
             if len(tokens) >= 2 and tokens[1].rstrip(":").lower() == "n_secs":
-                n_secs = int(_number(path, n, "n_secs", tokens[0]))
+                n_secs = _count(path, n, "n_secs", tokens[0])
             continue
         try:
-            numbers = [float(t) for t in tokens]
+            numbers = [_float(t) for t in tokens]
         except ValueError:
+            _refuse_data_row(path, n, tokens)
             continue
         if not numbers:
             continue
@@ -181,6 +199,19 @@ def _read_sections(path: Path, owner: Path, line: int) -> tuple[dict[str, np.nda
         i, j = np.argwhere(~np.isfinite(arr))[0]
         raise _fail(path, where[i], COLUMNS[j], "is not a finite number")
     return {c: arr[:, k].copy() for k, c in enumerate(COLUMNS)}, np.array(where)
+
+
+def _refuse_data_row(path: Path, line: int, tokens: list[str]) -> None:
+    """A row shaped like a section row (13 values, the first a number) with a token that is not a number is
+    refused, naming its column (headers and unit rows, whose first token is text, are skipped)."""
+    if len(tokens) != len(COLUMNS):
+        return
+    try:
+        _float(tokens[0])
+    except ValueError:
+        return
+    for column, token in zip(COLUMNS, tokens):
+        _number(path, line, column, token)
 
 
 def read_deck(path: str | Path) -> Deck:

@@ -145,6 +145,9 @@ def as_number(name: str, value: Any, what: str = "a number") -> float:
         raise InputError(f"{name}: {shown(value)} is a boolean, not {what}", field=name, value=value)
     if value is None or isinstance(value, (str, bytes)) or np.ndim(value) != 0:
         raise InputError(f"{name}: {shown(value)} is not {what}", field=name, value=value)
+    if _is_complex(value):  # float() of a NumPy complex keeps the real part, with only a warning
+        raise InputError(f"{name}: {shown(value)} is complex, not {what}",
+                         field=name, value=value)
     try:
         return float(value)
     except OverflowError:
@@ -154,6 +157,55 @@ def as_number(name: str, value: Any, what: str = "a number") -> float:
         raise InputError(f"{name}: {shown(value)} is not {what}", field=name, value=value) from None
 
 
+def _is_complex(value: Any) -> bool:
+    """True for a Python or NumPy complex number, or a NumPy array of complex dtype."""
+    return isinstance(value, (complex, np.complexfloating)) or getattr(getattr(value, "dtype", None), "kind", "") == "c"
+
+
+def _screened(name: str, values: Any) -> np.ndarray:
+    """``values`` as an array of at most one dimension, refusing None, text, mappings, sets, iterators
+    (which `np.asarray` does not read as numbers), masked arrays with masked values and nested lists."""
+    if values is None or isinstance(values, (str, bytes, dict, set, frozenset)) or _is_iterator(values):
+        raise InputError(f"{name}: expected a list of numbers, got {'the text ' if isinstance(values, str) else ''}"
+                         f"{shown(values)}", field=name, value=values)
+    if np.ma.is_masked(values):
+        raise InputError(f"{name}: a masked array with masked values; give every value (or fill them)",
+                         field=name, value=values)
+    try:
+        raw = np.asarray(values)
+    except (TypeError, ValueError):
+        raise InputError(f"{name}: expected a flat list of numbers", field=name, value=values) from None
+    if raw.ndim > 1 or raw.dtype.kind == "O" and any(np.ndim(x) != 0 for x in raw.ravel()):
+        shape = f"an array of shape {raw.shape}" if raw.ndim > 1 else "a nested list"
+        raise InputError(f"{name}: expected a flat list of numbers, got {shape}", field=name, value=values)
+    return raw
+
+
+def _is_iterator(values: Any) -> bool:
+    return hasattr(values, "__next__")
+
+
+def as_complex_array(name: str, values: Any) -> np.ndarray:
+    """A 1-D complex copy of ``values`` (one number is a list of one), or an InputError naming ``name``.
+
+    Real and complex numbers are accepted; booleans, text, None, nested lists and values too large
+    for a float are refused (each real item by `as_number`); finiteness is left to the caller.
+    """
+    raw = np.atleast_1d(_screened(name, values))
+    items = raw if isinstance(values, np.ndarray) else np.atleast_1d(np.asarray(values, dtype=object))
+    mixed = items.dtype == object and any(isinstance(x, (bool, np.bool_)) for x in items)
+    if raw.dtype.kind in "iufc" and not mixed:
+        return raw.astype(complex, copy=True)
+    for i, x in enumerate(items):
+        if not isinstance(x, (complex, np.complexfloating)):
+            try:
+                as_number(name, x)
+            except InputError as exc:
+                raise InputError(f"{name}: value at position {i}: {str(exc).partition(': ')[2]}",
+                                 field=name, value=values) from None
+    return np.array([complex(x) for x in items])
+
+
 def as_array(name: str, values: Any, n: int | None = None) -> np.ndarray:
     """A 1-D float copy of ``values`` (one number per station), or an InputError naming ``name``.
 
@@ -161,27 +213,20 @@ def as_array(name: str, values: Any, n: int | None = None) -> np.ndarray:
     numbers, nested lists and integers too large for a float are refused; finiteness and ranges
     are left to the caller.
     """
-    if values is None or isinstance(values, (str, bytes, dict)):
-        raise InputError(f"{name}: expected a list of numbers, got {'the text ' if isinstance(values, str) else ''}"
-                         f"{shown(values)}", field=name, value=values)
-    try:
-        raw = np.asarray(values)
-    except (TypeError, ValueError):
-        raise InputError(f"{name}: expected a flat list of numbers (one per station)", field=name,
-                         value=values) from None
+    raw = _screened(name, values)
     if raw.ndim == 0:
         if n is None:
             raise InputError(f"{name}: expected one value per station, got the single value {shown(values)}",
                              field=name, value=values)
         return np.full(n, as_number(name, values))
-    if raw.ndim != 1:
-        raise InputError(f"{name}: expected a flat list of numbers, got an array of shape {raw.shape}",
-                         field=name, value=values)
     # a list mixing booleans and numbers becomes an integer array: look at the elements as given
     items = raw if isinstance(values, np.ndarray) else np.asarray(values, dtype=object)
     mixed = items.dtype == object and any(isinstance(x, (bool, np.bool_)) for x in items)
     if raw.dtype.kind in "iuf" and not mixed:
         return raw.astype(float, copy=True)
+    if raw.dtype.kind == "c":
+        raise InputError(f"{name}: an array of complex numbers ({raw.dtype}); give real numbers (its .real if every "
+                         "imaginary part is zero)", field=name, value=values)
     raw = items
     for i, x in enumerate(raw):
         try:
@@ -200,7 +245,7 @@ def as_pair(name: str, value: Any, what: str = "numbers") -> tuple[float, float]
     order, finiteness and ranges are left to the caller.
     """
     try:
-        items = None if isinstance(value, (str, bytes, dict)) else list(value)
+        items = None if isinstance(value, (str, bytes, dict, set, frozenset)) else list(value)
     except TypeError:
         items = None
     if items is None or len(items) != 2:

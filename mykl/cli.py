@@ -62,8 +62,9 @@ def _blade_of(spec: str):
     if str(spec).lower().endswith(".bmi"):
         from .blade import Blade
 
+        blade = Blade.from_bmodes(spec, rigid_axial=True)  # read first: a refused deck prints nothing
         print("BModes deck: axial stiffness not modelled (the blade is read as inextensional)")
-        return Blade.from_bmodes(spec, rigid_axial=True)
+        return blade
     return resolve(spec)
 
 

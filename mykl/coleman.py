@@ -55,7 +55,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .blade import Blade, resolve
-from .checks import check_finite, check_positive, rpm_to_rad_s
+from .checks import as_array, check_finite, check_positive, rpm_to_rad_s
 from .errors import InputError, shown
 from .response import readonly
 from .root import hinge_moments, rigid_inertia, root_damper
@@ -63,8 +63,8 @@ from .units import label
 
 
 def _pair(name: str, value) -> tuple[float, float]:
-    vals = np.atleast_1d(np.asarray(value, dtype=float)) if not isinstance(value, (str, bytes, bool)) else None
-    if vals is None or vals.size not in (1, 2) or vals.ndim != 1:
+    vals = as_array(name, [value] if np.ndim(value) == 0 else value)
+    if vals.size not in (1, 2):
         raise InputError(f"{name}: {shown(value)}; give one number (both directions) or a pair (x, y)",
                          field=name, value=value)
     x, y = (float(vals[0]), float(vals[-1]))
@@ -111,6 +111,7 @@ class Coleman:
         if check_finite("lag_damper", self.lag_damper) < 0:
             raise InputError(f"lag_damper: {shown(self.lag_damper)} must be >= 0", field="lag_damper",
                              value=self.lag_damper)
+        object.__setattr__(self, "lag_damper", float(self.lag_damper))
         for name, positive in (("hub_mass", True), ("hub_stiffness", True), ("hub_damping", False)):
             pair = _pair(name, getattr(self, name))
             for v in pair:
@@ -300,8 +301,8 @@ def _growing(s: np.ndarray) -> bool:
 
 def sweep(model: Coleman, rpm: Sequence[float] | np.ndarray, w_lag: Sequence[float] | np.ndarray) -> GroundResonance:
     """Eigenvalues of ``model`` at each rotor speed ``rpm`` (RPM) with the lag frequencies ``w_lag`` (rad/s)."""
-    rpm = np.asarray(rpm, dtype=float)
-    w_lag = np.broadcast_to(np.asarray(w_lag, dtype=float), rpm.shape)
+    rpm = as_array("rpm", rpm)
+    w_lag = np.broadcast_to(as_array("w_lag", [w_lag] if np.ndim(w_lag) == 0 else w_lag), rpm.shape)
     if rpm.ndim != 1 or rpm.size < 2 or not np.all(np.isfinite(rpm)) or np.any(rpm < 0) or np.any(np.diff(rpm) <= 0):
         raise InputError("rpm: give at least two increasing rotor speeds >= 0 (RPM)", field="rpm", value=rpm)
     if not np.all(np.isfinite(w_lag)) or np.any(w_lag <= 0):
@@ -322,14 +323,20 @@ def ground_resonance(blade: Blade | str, rpm: Sequence[float] | np.ndarray, blad
     """
     blade = resolve(blade)
     model = coleman_of(blade, blades, hub_mass, hub_stiffness, hub_damping, lag_damper)
-    rpm = np.asarray(rpm, dtype=float)
-    if rpm.ndim != 1 or rpm.size < 2 or not np.all(np.isfinite(rpm)) or np.any(np.diff(rpm) <= 0) or rpm[0] < 0:
+    rpm = as_array("rpm", rpm)
+    if rpm.size < 2 or not np.all(np.isfinite(rpm)) or np.any(np.diff(rpm) <= 0) or rpm[0] < 0:
         return sweep(model, rpm, 1.0)  # the speed check's error
     if lag_samples is not None and (isinstance(lag_samples, bool) or not isinstance(lag_samples, (int, np.integer))
                                     or lag_samples < 4):
         raise InputError(f"lag_samples: {shown(lag_samples)}; give an integer >= 4 or None (every speed)",
                          field="lag_samples", value=lag_samples)
-    return sweep(model, rpm, lag_frequencies(blade, rpm, lag_samples))
+    w_lag = lag_frequencies(blade, rpm, lag_samples)
+    if not np.all(w_lag > 0):
+        at = float(rpm[np.flatnonzero(~(w_lag > 0))[0]])
+        raise InputError(f"rpm: the blade's lag frequency is 0 at {at:g} RPM (a lag hinge without a lag spring has no "
+                         "stiffness at rest), so the Coleman model has no lag mode there; start the speeds above 0 "
+                         "or give the blade a lag_spring", field="rpm", value=at)
+    return sweep(model, rpm, w_lag)
 
 
 # ------------------------------------------------------------------ closed forms

@@ -37,6 +37,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .checks import as_complex_array
 from .errors import InputError, shown
 from .response import Response, readonly
 from .tables import Table
@@ -46,12 +47,8 @@ _COMPONENTS = ("vertical", "inplane", "radial", "flap_moment", "lag_moment")
 
 
 def _harmonics(name: str, values, size: int | None) -> np.ndarray:
-    try:
-        arr = np.atleast_1d(np.array(values, dtype=complex))
-    except (TypeError, ValueError):
-        raise InputError(f"{name}: {shown(values)} is not a list of harmonic amplitudes", field=name,
-                         value=values) from None
-    if arr.ndim != 1 or not np.all(np.isfinite(arr)):
+    arr = as_complex_array(name, values)
+    if not np.all(np.isfinite(arr)):
         raise InputError(f"{name}: give finite complex amplitudes, one per harmonic 0, 1, 2, ...", field=name,
                          value=values)
     if size is not None and arr.size < size:

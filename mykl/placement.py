@@ -173,8 +173,9 @@ def _target(t) -> Target:
     if not isinstance(t, Target) or (t.per_rev is None) == (t.omega is None):
         raise InputError("targets: each target is a Target(mode, per_rev=n, margin=...) or Target(mode, "
                          "omega=...), exactly one of per_rev and omega", field="targets", value=t)
+    given = [t.margin] + [v for v in (t.per_rev, t.omega) if v is not None]  # margin is never optional
     numbers_ok = all(not isinstance(v, (bool, np.bool_)) and isinstance(v, (int, float, np.integer, np.floating))
-                     and math.isfinite(v) for v in (t.margin, t.per_rev, t.omega) if v is not None)
+                     and math.isfinite(v) for v in given)
     mode_ok = isinstance(t.mode, (int, np.integer)) and not isinstance(t.mode, (bool, np.bool_)) and t.mode >= 1
     if not (mode_ok and numbers_ok) or not 0 < t.margin < 1 or (t.omega is not None and t.omega <= 0) \
             or (t.per_rev is not None and t.per_rev <= 0):

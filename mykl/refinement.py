@@ -25,7 +25,7 @@ from scipy.optimize import brentq
 
 from . import fem as _fem
 from .blade import Blade
-from .checks import check_counts, check_flag, check_mode_numbers, check_positive
+from .checks import as_array, check_counts, check_flag, check_mode_numbers, check_positive
 from .errors import InputError, shown
 from .options import DEFAULT_MODES
 from .solver import solve as _solve
@@ -182,10 +182,10 @@ def convergence(family: Callable[[int], Blade], refinements: Sequence[int], rpm:
     if reference is None:
         ref, kind = rich, "richardson"
     else:
-        ref = np.asarray(reference, dtype=float)
-        if ref.shape != (modes,):
-            raise InputError(f"reference: give {modes} frequencies (rad/s), one per mode", field="reference",
-                             value=reference)
+        ref = as_array("reference", reference)
+        if ref.shape != (modes,) or not np.all(np.isfinite(ref)) or np.any(ref < 0):
+            raise InputError(f"reference: give {modes} finite frequencies >= 0 (rad/s), one per mode",
+                             field="reference", value=reference)
         kind = "given"
     scale = np.where(ref == 0, 1.0, np.abs(ref))
     et = np.abs(transfer - ref) / scale

@@ -7,12 +7,13 @@ the combination of a concentrated tip mass with the tip station.
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
 
-from .checks import check_finite
-from .errors import BladeError, shown
+from .checks import as_number, check_finite
+from .errors import BladeError, InputError, shown
 
 #: optional per-station section fields (torsion and offsets), None when not given
 SECTION_FIELDS = ("gj", "flap_inertia", "lag_inertia", "cg_offset", "tension_radius")
@@ -50,11 +51,15 @@ def check_sections(arrays: dict[str, np.ndarray], radius: np.ndarray) -> None:
 
 def pitch_link(value: Any) -> float:
     """The pitch-link stiffness as a float > 0 (``inf``: clamped in pitch)."""
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.number)) or not value > 0:
+    try:
+        v = as_number("pitch_link_stiffness", value, "a stiffness")
+    except InputError:
+        v = math.nan
+    if not v > 0:
         raise BladeError(f"pitch_link_stiffness: {shown(value)} is not a stiffness; give a moment per radian > 0 "
                          "(inf: clamped in pitch; a pitch link of zero stiffness leaves the blade free to feather)",
                          field="pitch_link_stiffness", value=value)
-    return float(value)
+    return v
 
 
 def finite_pitch_link(blade: Any, why: str) -> float:

@@ -47,7 +47,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .blade import Blade, resolve
-from .checks import RAD_S_TO_RPM, RPM_TO_RAD_S, as_pair, check_choice, check_modes, check_pitch, speed_of
+from .checks import RAD_S_TO_RPM, RPM_TO_RAD_S, as_array, as_pair, check_choice, check_modes, check_pitch, speed_of
 from .errors import InputError, shown
 from .flt import needs_torsion, solve_with_torsion
 from .options import DEFAULT_MODES, SolverOptions, options_of
@@ -127,11 +127,7 @@ def _check_range(omega_range: Sequence[float]) -> tuple[float, float]:
 
 
 def _check_near(near: Sequence[float], modes: int) -> np.ndarray:
-    try:
-        p = np.sort(np.array(near, dtype=float).ravel())
-    except (TypeError, ValueError):
-        raise InputError(f"near: {shown(near)} is not a list of frequencies in rad/s", field="near",
-                         value=near) from None
+    p = np.sort(as_array("near", [near] if np.ndim(near) == 0 else near))
     if p.size != modes or not np.all(np.isfinite(p)) or np.any(p < 0):
         raise InputError(f"near: give {modes} finite frequencies >= 0 in rad/s (one guess per mode asked for)",
                          field="near", value=near)

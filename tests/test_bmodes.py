@@ -135,6 +135,10 @@ def _three_rows(sec):
     (None, lambda s: _row(s, 0, 12, "0.01"), "tc_offst", 6),
     (None, lambda s: _row(s, 0, 2, "3.0"), "tw_iner", 6),
     (None, lambda s: s.replace("2         n_secs", "3         n_secs"), "n_secs", 7),
+    (None, lambda s: s.replace("2         n_secs", "2.5       n_secs"), "n_secs", 2),
+    (lambda t: t.replace("20        nselt", "20.5      nselt"), None, "nselt", 46),
+    (None, lambda s: _row(s, 1, 3, "heavy"), "mass_den", 7),
+    (None, lambda s: _row(s, 0, 7, "1.0e9x"), "edge_stff", 6),
 ])
 def test_bad_decks_name_file_line_and_field(tmp_path, main_edit, sec_edit, field, line):
     path = _deck(tmp_path, main_edit, sec_edit)
@@ -145,6 +149,32 @@ def test_bad_decks_name_file_line_and_field(tmp_path, main_edit, sec_edit, field
     assert text.startswith(field) and (".bmi" in text or ".dat" in text)
     if line is not None:
         assert f"line {line}:" in text, text
+
+
+def test_fortran_notation_reads_as_the_plain_deck(tmp_path):
+    """BModes is Fortran: double-precision exponents (1.0D+08, 1.0d8), Windows line endings, tabs and blank
+    lines read as the plain deck does, field by field."""
+    import re
+
+    def fortran(text):
+        text = re.sub(r"(\d)[eE]([+-]?\d)", r"\1D\2", text)
+        return re.sub(r"(?m)^0\.00 0\.05", "0.0d0\t0.5d-1", text).replace("\n", "\r\n\n")
+
+    plain = Blade.from_bmodes(UNIFORM, rigid_axial=True)
+    path = _deck(tmp_path, fortran, fortran)
+    assert "D" in (tmp_path / "uniform_blade_sec_props.dat").read_text()
+    edited = Blade.from_bmodes(path, rigid_axial=True)
+    for key in ("radius", "mass", "ei_flat", "ei_edge", "gj", "flap_inertia", "lag_inertia", "twist"):
+        assert np.array_equal(getattr(edited, key), getattr(plain, key)), key
+
+
+def test_a_refused_deck_prints_nothing(tmp_path, capsys):
+    from mykl.cli import main
+
+    path = _deck(tmp_path, None, lambda s: _row(s, 1, 3, "heavy"))
+    assert main(["analyze", str(path)]) == 2
+    out, err = capsys.readouterr()
+    assert out == "" and "mass_den" in err and "Traceback" not in err
 
 
 def test_axial_stiffness_is_refused_unless_read_as_rigid(tmp_path):

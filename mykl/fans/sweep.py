@@ -26,7 +26,7 @@ import numpy as np
 from ..blade import Blade, resolve
 from ..checks import LIMITS, as_array, check_choice, check_flag, check_modes, check_pitch, check_rpm
 from ..eigen_speeds import batched, solve_speeds
-from ..errors import InputError, shown
+from ..errors import InputError
 from ..flt import needs_torsion
 from ..options import DEFAULT_MODES, SolverOptions, options_of
 from ..solver import default_method, solve
@@ -42,16 +42,12 @@ DEFAULT_SPEEDS = 61
 
 
 def _check_speeds(rpm: Any) -> np.ndarray:
-    try:
-        arr = np.array(rpm, dtype=float).ravel()
-    except (TypeError, ValueError):
-        raise InputError(f"rpm: {shown(rpm)} is not a list of rotor speeds in RPM", field="rpm", value=rpm) from None
+    arr = as_array("rpm", rpm)  # booleans, text, None, complex numbers and nested lists are not speeds
     if arr.size < 2:
         raise InputError(f"rpm: a fan diagram needs at least 2 rotor speeds, got {arr.size}", field="rpm", value=rpm)
     if arr.size > LIMITS["speeds"].high:
         raise InputError(f"rpm: {arr.size} rotor speeds; a fan diagram takes at most {LIMITS['speeds'].high:g} "
                          "(mykl.checks.LIMITS['speeds'])", field="rpm", value=arr.size)
-    as_array("rpm", np.ravel(np.asarray(rpm, dtype=object)))  # booleans, text and None are not speeds
     for v in arr:
         check_rpm(v)
     if np.any(np.diff(arr) <= 0):

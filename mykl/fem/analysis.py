@@ -8,7 +8,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from ..blade import Blade, resolve
-from ..checks import check_choice, check_modes, check_pitch, speed_of
+from ..checks import as_array, check_choice, check_modes, check_pitch, speed_of
 from ..errors import InputError, shown
 from ..options import DEFAULT_MODES, SolverOptions, options_of
 from ..results import ModalResult
@@ -29,10 +29,7 @@ def _check_elements(n) -> int:
 def _check_point_masses(point_masses, n_stations: int) -> np.ndarray:
     if point_masses is None:
         return np.zeros(n_stations)
-    try:
-        extra = np.asarray(point_masses, dtype=float)
-    except (TypeError, ValueError):
-        extra = np.full(0, np.nan)
+    extra = as_array("point_masses", point_masses)
     if extra.shape != (n_stations,) or not np.all(np.isfinite(extra)) or np.any(extra < 0):
         raise InputError(f"point_masses: give {n_stations} finite masses >= 0, one per station, root first",
                          field="point_masses", value=point_masses)
