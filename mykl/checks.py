@@ -185,33 +185,45 @@ def _is_iterator(values: Any) -> bool:
     return hasattr(values, "__next__")
 
 
+def _numbers(name: str, values: Any, raw: np.ndarray, real: bool) -> np.ndarray:
+    """The screened 1-D ``raw`` (from ``values``) as a float (``real``) or complex copy.
+
+    A numeric array converts at once; otherwise each item is checked by `as_number` (complex items
+    pass when not ``real``), so a list mixing booleans and numbers (which NumPy makes an integer
+    array) is looked at as given. A complex array is refused where ``real``.
+    """
+    items = raw if isinstance(values, np.ndarray) else np.asarray(values, dtype=object).reshape(raw.shape)
+    mixed = items.dtype == object and any(isinstance(x, (bool, np.bool_)) for x in items)
+    if raw.dtype.kind in ("iuf" if real else "iufc") and not mixed:
+        return raw.astype(float if real else complex, copy=True)
+    if raw.dtype.kind == "c":
+        raise InputError(f"{name}: an array of complex numbers ({raw.dtype}); give real numbers (its .real if every "
+                         "imaginary part is zero)", field=name, value=values)
+    for i, x in enumerate(items):
+        if real or not isinstance(x, (complex, np.complexfloating)):
+            try:
+                as_number(name, x)
+            except InputError as exc:
+                raise InputError(f"{name}: value at position {i}: {str(exc).partition(': ')[2]}",
+                                 field=name, value=values) from None
+    return np.array([float(x) if real else complex(x) for x in items])
+
+
 def as_complex_array(name: str, values: Any) -> np.ndarray:
     """A 1-D complex copy of ``values`` (one number is a list of one), or an InputError naming ``name``.
 
     Real and complex numbers are accepted; booleans, text, None, nested lists and values too large
     for a float are refused (each real item by `as_number`); finiteness is left to the caller.
     """
-    raw = np.atleast_1d(_screened(name, values))
-    items = raw if isinstance(values, np.ndarray) else np.atleast_1d(np.asarray(values, dtype=object))
-    mixed = items.dtype == object and any(isinstance(x, (bool, np.bool_)) for x in items)
-    if raw.dtype.kind in "iufc" and not mixed:
-        return raw.astype(complex, copy=True)
-    for i, x in enumerate(items):
-        if not isinstance(x, (complex, np.complexfloating)):
-            try:
-                as_number(name, x)
-            except InputError as exc:
-                raise InputError(f"{name}: value at position {i}: {str(exc).partition(': ')[2]}",
-                                 field=name, value=values) from None
-    return np.array([complex(x) for x in items])
+    return _numbers(name, values, np.atleast_1d(_screened(name, values)), real=False)
 
 
 def as_array(name: str, values: Any, n: int | None = None) -> np.ndarray:
     """A 1-D float copy of ``values`` (one number per station), or an InputError naming ``name``.
 
     A single number is repeated ``n`` times when ``n`` is given. Booleans, text, None, complex
-    numbers, nested lists and integers too large for a float are refused; finiteness and ranges
-    are left to the caller.
+    numbers, masked values, sets, iterators, nested lists and integers too large for a float are
+    refused; finiteness and ranges are left to the caller.
     """
     raw = _screened(name, values)
     if raw.ndim == 0:
@@ -219,22 +231,7 @@ def as_array(name: str, values: Any, n: int | None = None) -> np.ndarray:
             raise InputError(f"{name}: expected one value per station, got the single value {shown(values)}",
                              field=name, value=values)
         return np.full(n, as_number(name, values))
-    # a list mixing booleans and numbers becomes an integer array: look at the elements as given
-    items = raw if isinstance(values, np.ndarray) else np.asarray(values, dtype=object)
-    mixed = items.dtype == object and any(isinstance(x, (bool, np.bool_)) for x in items)
-    if raw.dtype.kind in "iuf" and not mixed:
-        return raw.astype(float, copy=True)
-    if raw.dtype.kind == "c":
-        raise InputError(f"{name}: an array of complex numbers ({raw.dtype}); give real numbers (its .real if every "
-                         "imaginary part is zero)", field=name, value=values)
-    raw = items
-    for i, x in enumerate(raw):
-        try:
-            as_number(name, x)
-        except InputError as exc:
-            raise InputError(f"{name}: value at position {i}: {str(exc).partition(': ')[2]}",
-                             field=name, value=values) from None
-    return np.array([float(x) for x in raw])
+    return _numbers(name, values, raw, real=True)
 
 
 def as_pair(name: str, value: Any, what: str = "numbers") -> tuple[float, float]:
