@@ -1,4 +1,4 @@
-"""Exercises of notebook 14 (forced response): peak heights, a root spring, modal superposition.
+"""Exercises of notebook 14 (forced response): peak heights, a root spring, modal superposition, pitch coupling.
 
 Every expected value is computed at run time by `mykl.respond`, `mykl.response.sweep` and
 `mykl.solve` on the H-3 blade at 203 RPM (inch-pound-second); loads from `mykl.airloads`.
@@ -56,3 +56,17 @@ def modal_tip(blade: Blade, rpm: float, load: np.ndarray, harmonic: float, modes
                   {"blade": h3(), "rpm": RPM, "load": airloads.linear(h3(), 0.0, 2.0), "harmonic": 4.0, "modes": 5}])
 def _(blade, rpm, load, harmonic, modes):
     return modal_tip(blade, rpm, load, harmonic, modes)
+
+
+def _coupled_tip_lag(pitch: float) -> float:
+    """|X| at the tip (in) of the H-3 at ``pitch`` degrees under the uniform 1 lbf/in flatwise load, 3/rev, g = 0.02."""
+    blade = h3()
+    load = airloads.uniform(blade, 1.0)
+    flap_only = np.stack([load, np.zeros_like(load)], axis=1)
+    return abs(respond(blade, RPM, flap_only, harmonic=3, axis="coupled", pitch=pitch, damping=0.02).tip[1])
+
+
+@exercise("14.lag_at_4deg", rtol=1e-6, unit="in",
+          mistakes={"That is the lag at 8 deg: solve again with pitch=4.": lambda: _coupled_tip_lag(8.0)})
+def _():
+    return _coupled_tip_lag(4.0)
