@@ -318,6 +318,17 @@ def solve_flt(blade: Blade | str, rpm: float | None = None, modes: int | None = 
                      centrifugal_force=blade.centrifugal_force(rpm), shapes=shapes, pitch=pitch)
 
 
+def refuse_flap_lag_only(blade: Blade, axis: str, who: str) -> None:
+    """An InputError when ``who``, an analysis with bending unknowns only, is asked for the "coupled" axis of a
+    blade with torsion properties: `mykl.solve`'s "coupled" analysis of that blade is flap-lag-torsion, so the
+    same request would silently answer for a different model."""
+    if axis == "coupled" and blade.has_torsion:
+        raise InputError(f"axis: {who} models flap-lag bending only, but this blade has torsion properties (gj), so "
+                         "mykl.solve(axis='coupled') is a flap-lag-torsion analysis whose torsion and flap-torsion "
+                         f"coupling {who} does not have; use the flatwise and edgewise axes, or a copy of the blade "
+                         "without gj (blade.replace(gj=None))", field="axis", value=axis)
+
+
 def needs_torsion(blade: Blade, axis: str) -> bool:
     """Whether `mykl.solve` hands ``axis`` to the torsion analyses: "torsion", or "coupled" with torsion properties."""
     return axis == "torsion" or (axis == "coupled" and blade.has_torsion)

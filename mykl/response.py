@@ -46,6 +46,7 @@ import numpy as np
 from .blade import Blade, resolve
 from .checks import check_choice, check_finite, rpm_to_rad_s, speed_of
 from .errors import InputError, shown
+from .flt import refuse_flap_lag_only
 from .response_chain import Setup, complex_fields, setup, states
 from .units import label
 
@@ -113,6 +114,7 @@ def _solve(blade: Any, rpm: Any, load: Any, harmonic: Any, axis: str, damping: A
            omega: Any, pitch: Any) -> tuple[Blade, float, np.ndarray, np.ndarray, np.ndarray, Setup]:
     blade = resolve(blade)
     check_choice("axis", axis, AXES)
+    refuse_flap_lag_only(blade, axis, "mykl.respond")
     rpm = speed_of(blade, rpm)
     force = _check_load(blade, load, axis)
     g = _check_damping(damping)
@@ -282,7 +284,8 @@ def respond(blade: Blade | str, rpm: float | None, load: Sequence[complex] | np.
         are allowed (frequency sweeps).
     axis : {"flatwise", "edgewise", "coupled"}
         "coupled": flap and lag together through the twist plus ``pitch`` (the 8-state chain of
-        `mykl.solve` ``axis="coupled"``; the flap and lag hinges at the innermost station).
+        `mykl.solve` ``axis="coupled"``; the flap and lag hinges at the innermost station). Flap-lag
+        only: refused for a blade with torsion properties, whose coupled analysis is flap-lag-torsion.
     damping : float
         Structural loss factor ``g >= 0``: every segment's ``EI`` becomes ``EI (1 + i g)`` (coupled:
         both principal stiffnesses).

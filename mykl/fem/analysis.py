@@ -10,6 +10,7 @@ import numpy as np
 from ..blade import Blade, resolve
 from ..checks import as_array, check_choice, check_modes, check_pitch, speed_of
 from ..errors import InputError, shown
+from ..flt import refuse_flap_lag_only
 from ..options import DEFAULT_MODES, SolverOptions, options_of
 from ..results import ModalResult
 from .model import FEModel
@@ -140,16 +141,6 @@ def _resolves(model: FEModel, modes: int) -> bool:
     return True
 
 
-def _refuse_torsion(blade: Blade, axis: str) -> None:
-    """The FE has bending unknowns only: its "coupled" is flap-lag, while `mykl.solve`'s "coupled" analysis of a
-    blade with torsion properties is flap-lag-torsion, so the same request would give different modes."""
-    if axis == "coupled" and blade.has_torsion:
-        raise InputError("axis: mykl.fem models flap-lag bending only, but this blade has torsion properties (gj), so "
-                         "mykl.solve(axis='coupled') is a flap-lag-torsion analysis whose torsion and flap-torsion "
-                         "modes the FE cannot have; cross-check the flatwise and edgewise axes, or a copy of the blade "
-                         "without gj (dataclasses.replace(blade, gj=None))", field="axis", value=axis)
-
-
 def solve(blade: Blade | str, rpm: float | None = None, axis: str = "flatwise", modes: int = DEFAULT_MODES,
           elements_per_segment: int = 4, mass: str = "lumped", pitch: float = 0.0,
           point_masses: Sequence[float] | np.ndarray | None = None,
@@ -188,7 +179,7 @@ def solve(blade: Blade | str, rpm: float | None = None, axis: str = "flatwise", 
         Convention "fem-lumped" / "fem-distributed"; shapes at the stations scaled to unit tip
         deflection (coupled: the larger tip component = 1). Rigid-body modes are exact zeros.
     """
-    _refuse_torsion(resolve(blade), axis)
+    refuse_flap_lag_only(resolve(blade), axis, "mykl.fem")
     model = build(blade, rpm, axis, modes, elements_per_segment, mass, pitch, point_masses, options)
     blade = model.blade
     w2, q = _eig(model, int(modes))
