@@ -41,38 +41,56 @@ def station_loads(blade: Blade, shape: str, total: float = 100.0) -> np.ndarray:
 class ResponseExplorer(Explorer):
     """Tip response against excitation frequency (left) and the response along the span (right).
 
-    Controls ``harmonic`` (n/rev), ``damping`` (loss factor g), ``shape`` (the load), ``axis``.
-    ``result`` is the `mykl.respond` result at the chosen harmonic; ``curve`` the `mykl.response.sweep`.
+    Controls ``harmonic`` (n/rev), ``damping`` (loss factor g), ``shape`` (the load), ``axis`` and, for the
+    coupled axis, ``pitch`` (degrees; the load then acts out of the plane only, and the lag it makes is the
+    coupling). ``result`` is the `mykl.respond` result at the chosen harmonic; ``curve`` the
+    `mykl.response.sweep`.
     """
 
-    def __init__(self, blade: Blade | str, rpm: float | None = None, harmonic: float = 3.0, damping: float = 0.02):
+    def __init__(self, blade: Blade | str, rpm: float | None = None, harmonic: float = 3.0, damping: float = 0.02,
+                 pitch: float = 8.0):
         self.blade = resolve(blade)
         self.rpm = float(self.blade.nominal_rpm if rpm is None else rpm)
         self.harmonic = W.FloatSlider(value=harmonic, min=0.0, max=10.0, step=0.05, description="n/rev")
         self.damping = W.FloatLogSlider(value=damping, base=10, min=-3, max=-0.5, step=0.1, description="g")
         self.shape = W.Dropdown(options=LOADS, value="uniform", description="load")
-        self.axis = W.ToggleButtons(options=["flatwise", "edgewise"], value="flatwise", description="axis")
-        super().__init__([[self.harmonic, self.damping], [self.shape, self.axis]])
+        axes = ["flatwise", "edgewise"] + ([] if self.blade.has_torsion else ["coupled"])  # respond: flap-lag only
+        self.axis = W.ToggleButtons(options=axes, value="flatwise", description="axis")
+        self.pitch = W.FloatSlider(value=pitch, min=0.0, max=20.0, step=0.5, description="pitch (deg)")
+        super().__init__([[self.harmonic, self.damping], [self.shape, self.axis], [self.pitch]])
         self.update()
 
     def update(self, change: Any = None) -> None:
         axis, g = str(self.axis.value), float(self.damping.value)
+        coupled = axis == "coupled"
+        self.pitch.disabled = not coupled
         load = station_loads(self.blade, str(self.shape.value))
+        extra: dict[str, Any] = {}
+        if coupled:  # the load out of the plane of rotation only: [F_Z, F_X] per station
+            load = np.stack([load, np.zeros_like(load)], axis=1)
+            extra = {"pitch": float(self.pitch.value)}
         n = np.linspace(0.05, 10.0, 200)
-        self.curve = response_sweep(self.blade, self.rpm, load, harmonics=n, axis=axis, damping=g)
-        self.result = respond(self.blade, self.rpm, load, harmonic=float(self.harmonic.value), axis=axis, damping=g)
-        modes = solve(self.blade, self.rpm, axis, modes=DEFAULT_MODES)
+        self.curve = response_sweep(self.blade, self.rpm, load, harmonics=n, axis=axis, damping=g, **extra)
+        self.result = respond(self.blade, self.rpm, load, harmonic=float(self.harmonic.value), axis=axis, damping=g,
+                              **extra)
+        modes = solve(self.blade, self.rpm, axis, modes=DEFAULT_MODES, **extra)
         a, b = self.axes
         a.clear()
-        a.semilogy(n, np.abs(self.curve.tip), label="|tip deflection|")
+        tip = np.abs(self.curve.tip).reshape(n.size, -1)
+        for k, name in enumerate(("|tip flap Z|", "|tip lag X|") if coupled else ("|tip deflection|",)):
+            a.semilogy(n, tip[:, k], label=name)
         for k, p in enumerate(modes.per_rev):
             a.axvline(p, color="C1", ls=":", lw=1, label="natural frequencies" if k == 0 else None)
         a.axvline(float(self.harmonic.value), color="k", lw=1, label="this n/rev")
+        where = f", pitch {extra['pitch']:g} deg" if coupled else ""
         decorate(a, "excitation (per rev)", "tip amplitude (in)" if self.blade.units == "ips" else "tip amplitude (m)",
-                 f"{axis} tip response, g = {g:.3g}", legend="x-small")
+                 f"{axis} tip response, g = {g:.3g}{where}", legend="x-small")
         b.clear()
-        b.plot(self.blade.radius, np.abs(self.result.deflection), marker=".")
-        decorate(b, "radius", "|deflection|", f"response at {float(self.harmonic.value):g}/rev", legend=None)
+        span = np.abs(self.result.deflection).reshape(self.blade.n_stations, -1)
+        for k, name in enumerate(("flap Z", "lag X") if coupled else ("deflection",)):
+            b.plot(self.blade.radius, span[:, k], marker=".", label=name)
+        decorate(b, "radius", "|deflection|", f"response at {float(self.harmonic.value):g}/rev",
+                 legend="x-small" if coupled else None)
         self._show(repr(self.result))
 
 
