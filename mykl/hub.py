@@ -41,7 +41,7 @@ from .checks import as_complex_array
 from .errors import InputError, shown
 from .response import Response, readonly
 from .tables import Table
-from .units import label
+from .units import check_units, label
 
 _COMPONENTS = ("vertical", "inplane", "radial", "flap_moment", "lag_moment")
 
@@ -72,6 +72,7 @@ class RootLoads:
     units: str = "ips"
 
     def __post_init__(self) -> None:
+        check_units(self.units)
         size = max(np.atleast_1d(getattr(self, k)).size for k in _COMPONENTS)
         for k in _COMPONENTS:
             object.__setattr__(self, k, readonly(_harmonics(k, getattr(self, k), size)))
@@ -93,12 +94,17 @@ class RootLoads:
         (integer harmonics only; two responses at the same harmonic and axis add). With
         ``centrifugal`` the blade's centrifugal force (thesis Eq. 24) is the mean radial load.
         """
-        if not responses:
-            raise InputError("responses: give at least one mykl.respond result", field="responses")
-        units = responses[0].blade.units
+        if isinstance(responses, Response) or not isinstance(responses, Sequence) or not responses \
+                or not all(isinstance(r, Response) for r in responses):
+            raise InputError("responses: give a list of at least one mykl.respond result", field="responses",
+                             value=responses)
+        units, rpm = responses[0].blade.units, responses[0].rpm
         top = 0
         for r in responses:
             n = r.harmonic
+            if r.rpm != rpm:
+                raise InputError(f"responses: mixed rotor speeds ({rpm:g} and {r.rpm:g} RPM); the harmonics of one "
+                                 "root load are those of one rotor speed", field="responses", value=r.rpm)
             if not (math.isfinite(n) and n == round(n) and n >= 0):
                 raise InputError(f"responses: a response at {shown(n)}/rev is not at an integer harmonic",
                                  field="responses", value=n)
@@ -269,6 +275,9 @@ def hub_loads(root_loads: RootLoads, blades: int, dissimilar: Mapping[int, RootL
     if not isinstance(root_loads, RootLoads):
         raise InputError("root_loads: give a mykl.hub.RootLoads (e.g. RootLoads.from_responses)",
                          field="root_loads", value=root_loads)
+    if dissimilar is not None and not isinstance(dissimilar, Mapping):
+        raise InputError(f"dissimilar: {shown(dissimilar)[:60]} is not a mapping; give {{blade index: RootLoads}}",
+                         field="dissimilar", value=dissimilar)
     out = _rotor(root_loads, lambda n: _passes(n, nb))
     for m, other in (dissimilar or {}).items():
         if isinstance(m, bool) or not isinstance(m, (int, np.integer)) or not 0 <= m < nb:

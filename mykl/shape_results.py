@@ -6,6 +6,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, ClassVar
 
+from .checks import check_choice, check_mode_numbers
 from .results import ModalResult
 from .units import label
 
@@ -51,15 +52,12 @@ class StationShapesResult(ModalResult):
         """One shape quantity (default the first of ``QUANTITIES``) against radius; returns the axes."""
         import matplotlib.pyplot as plt
 
-        quantity = self.QUANTITIES[0] if quantity is None else quantity
-        if quantity not in self.QUANTITIES:
-            from .checks import check_choice
-
-            check_choice("quantity", quantity, self.QUANTITIES)
+        quantity = check_choice("quantity", self.QUANTITIES[0] if quantity is None else quantity, self.QUANTITIES)
+        modes = check_mode_numbers("modes", modes, self.n_modes)  # 1-based, every mode when None
         if ax is None:
             _, ax = plt.subplots()
         values = getattr(self.shapes, quantity)
-        for k in range(self.n_modes) if modes is None else [m - 1 for m in modes]:
+        for k in (m - 1 for m in modes):
             ax.plot(self.shapes.radius, values[k], marker=".",
                     label=f"mode {k + 1} ({self.character[k]}): {self.hz[k]:.4g} Hz")
         ax.set_xlabel(f"radius ({label(self.blade.units, 'length')})")
