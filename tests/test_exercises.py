@@ -81,9 +81,22 @@ def test_lists_order_count_and_choices() -> None:
     assert factor_hint(1.0) is None
 
 
+def test_a_complex_answer_is_right_only_without_an_imaginary_part() -> None:
+    """Converting to float would keep the real part: x + 5j was graded as x."""
+    assert compare(2.0 + 5.0j, 2.0) is not None and "imaginary" in compare(2.0 + 5.0j, 2.0)
+    assert compare(np.array([1.0, 2.0]) + 1e-3j, [1.0, 2.0]) is not None
+    assert compare(np.complex128(2.0), 2.0) is None and compare([1.0 + 0j, 2.0], [1.0, 2.0]) is None
+    expected = registry()["01.lag_per_rev"].expected()
+    assert grade("01.lag_per_rev", expected).correct
+    assert not grade("01.lag_per_rev", expected + 0.5j).correct
+
+
 def test_unknown_key_names_the_known_ones() -> None:
-    with pytest.raises(KeyError, match="03.point_matrix"):
+    with pytest.raises(mykl.InputError, match="03.point_matrix") as info:
         grade("no.such", 1.0)
+    assert info.value.field == "key"
+    with pytest.raises(mykl.InputError, match="did you mean '03.point_matrix'"):
+        grade("03.point_matrx", 1.0)
 
 
 # --------------------------------------------------------------------------- matrices

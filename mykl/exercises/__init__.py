@@ -36,6 +36,8 @@ from typing import Any
 
 import numpy as np
 
+from ..checks import did_you_mean
+from ..errors import InputError, shown
 from .diagnose import compare
 
 __all__ = ["Exercise", "Feedback", "attempts", "check", "exercise", "grade", "registry"]
@@ -199,7 +201,9 @@ def grade(key: str, answer: Any, *, hints: dict[float, str] | None = None) -> Fe
     """
     ex = registry().get(key)
     if ex is None:
-        raise KeyError(f"no exercise {key!r}; known: {', '.join(sorted(registry()))}")
+        known = sorted(registry())
+        raise InputError(f"key: no exercise {shown(key)}{did_you_mean(key, known)} (known: {', '.join(known)})",
+                         field="key", value=key)
     if answer is None or answer is Ellipsis:
         fb = Feedback(key, "not attempted")
     elif ex.inputs:

@@ -128,7 +128,12 @@ def compare(value: Any, expected: Any, *, rtol: float = 1e-3, atol: float = 0.0,
         ok = str(value).strip().lower() == str(expected).strip().lower()
         return None if ok else "That is not the expected choice."
     try:
-        a = np.asarray(value, dtype=float)
+        a = np.asarray(value)
+        if a.dtype.kind == "c":  # a float conversion would keep the real part only
+            if np.any(a.imag != 0):
+                return "Your answer has an imaginary part; give a real number (or a list or array of them)."
+            a = a.real
+        a = np.asarray(a, dtype=float)
         e = np.asarray(expected, dtype=float)
     except (TypeError, ValueError):
         return "Give a number (or a list or array of numbers)."
