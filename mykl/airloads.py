@@ -69,14 +69,16 @@ def lumped(blade: Blade, per_length: Callable[[np.ndarray], np.ndarray]) -> np.n
     return out
 
 
-def uniform(blade: Blade, per_length: float) -> np.ndarray:
+def uniform(blade: Blade | str, per_length: float) -> np.ndarray:
     """Station forces of a uniform load ``per_length`` (force per length), root first."""
+    blade = resolve(blade)
     q = check_finite("per_length", per_length)
     return lumped(blade, lambda r: np.full(np.shape(r), q))
 
 
-def linear(blade: Blade, root: float, tip: float) -> np.ndarray:
+def linear(blade: Blade | str, root: float, tip: float) -> np.ndarray:
     """Station forces of a load varying linearly from ``root`` to ``tip`` (force per length), root first."""
+    blade = resolve(blade)
     q0, q1 = check_finite("root", root), check_finite("tip", tip)
     r0, length = blade.root_radius, blade.length
     return lumped(blade, lambda r: q0 + (q1 - q0) * (r - r0) / length)

@@ -205,7 +205,7 @@ class Blade:
 
     def section(self, key: str) -> np.ndarray:
         """The station values of an optional section field, zeros when it was not given (read-only)."""
-        if key not in SECTION_FIELDS:
+        if not isinstance(key, str) or key not in SECTION_FIELDS:
             raise BladeError(f"key: {key!r} is not a section field; use one of {', '.join(SECTION_FIELDS)}",
                              field="key", value=key)
         value = getattr(self, key)

@@ -30,6 +30,7 @@ input                    low            high         unit             why this r
 ``modes``                1              100          modes            per analysis (and per family of a fan)
 ``speeds``               2              1001         rotor speeds     a fan of 1001 speeds takes minutes
 ``per_rev``              1              50           n/rev lines      fan diagram excitation lines
+``blades``               1              1000         blades           a rotor's blade count (fans: tens)
 ``margin``               0              100          percent          placement margin of a fan
 ``xtol``                 1e-15          0.1          relative         a crossing's speed: rounding to a tenth
 ``port``                 1              65535        TCP port         the web app's port on 127.0.0.1
@@ -93,6 +94,7 @@ LIMITS = MappingProxyType({
     "modes": Limit(1, 100, "modes", "modes per analysis"),
     "speeds": Limit(2, 1001, "rotor speeds", "a fan of 1001 speeds takes minutes"),
     "per_rev": Limit(1, 50, "n/rev lines", "fan diagram excitation lines"),
+    "blades": Limit(1, 1000, "blades", "a rotor's blade count"),
     "margin": Limit(0.0, 100.0, "percent", "placement margin"),
     "xtol": Limit(1e-15, 0.1, "relative", "a root's tolerance: from rounding to a tenth of the value"),
     "port": Limit(1, 65535, "", "TCP ports"),

@@ -55,7 +55,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .blade import Blade, resolve
-from .checks import as_array, check_finite, check_positive, rpm_to_rad_s
+from .checks import as_array, check_count, check_finite, check_positive, rpm_to_rad_s
 from .errors import InputError, shown
 from .response import readonly
 from .root import hinge_moments, rigid_inertia, root_damper
@@ -106,6 +106,7 @@ class Coleman:
         if isinstance(self.blades, bool) or not isinstance(self.blades, (int, np.integer)) or self.blades < 3:
             raise InputError(f"blades: {shown(self.blades)}; the multiblade model needs an integer >= 3 (a 2-bladed "
                              "rotor has periodic coefficients)", field="blades", value=self.blades)
+        object.__setattr__(self, "blades", check_count("blades", self.blades, what="a number of blades"))
         for name in ("lag_inertia", "lag_moment", "blade_mass"):
             check_positive(name, getattr(self, name))
         if check_finite("lag_damper", self.lag_damper) < 0:

@@ -125,11 +125,15 @@ class DampedModes:
                 f"lag damper {self.blade.lag_damper:g}, g = {self.damping:g}; damping ratio {ratios})")
 
 
+#: the largest structural loss factor accepted (EI (1 + i g)); beyond it the matrices leave double precision
+MAX_LOSS_FACTOR = 100.0
+
+
 def _check_damping(damping) -> float:
     g = check_finite("damping", damping)
-    if g < 0:
-        raise InputError(f"damping: {shown(damping)} is a negative loss factor; give g >= 0", field="damping",
-                         value=damping)
+    if not 0 <= g <= MAX_LOSS_FACTOR:
+        raise InputError(f"damping: {shown(damping)} is not a structural loss factor; give 0 <= g <= "
+                         f"{MAX_LOSS_FACTOR:g} (metals ~0.001, elastomers ~1)", field="damping", value=damping)
     return g
 
 

@@ -340,17 +340,30 @@ def write_atomic(path: str | os.PathLike, data: str | bytes) -> Path:
     return path
 
 
-def save(blade: Blade, path: str | os.PathLike) -> Path:
-    """Write ``blade`` to ``path`` (TOML for ``.toml``, a CSV station table for ``.csv``), atomically."""
-    if not isinstance(path, (str, os.PathLike)):
+def writable(path: Any) -> Path:
+    """``path`` as a Path to a file that can be written: a str or path-like naming a file (not a folder) in
+    an existing folder, else an InputError naming ``path``."""
+    if not isinstance(path, (str, os.PathLike)) or not str(path):
         raise InputError(f"path: {shown(path)} is not a file path", field="path", value=path)
     path = Path(path)
-    if path.suffix.lower() not in FORMATS:
-        raise InputError(f"path: cannot tell the format of {path.name!r}; use a .toml or .csv file name",
-                         field="path", value=str(path))
     if not path.parent.is_dir() or path.is_dir():
         raise InputError(f"path: cannot write {str(path)!r}: " + ("it is a folder" if path.is_dir() else
                          f"the folder {str(path.parent)!r} does not exist"), field="path", value=str(path))
+    return path
+
+
+def save_text(path: Any, text: str) -> Path:
+    """Write a result's export (CSV, JSON) to ``path`` atomically (`writable`, `write_atomic`); an existing
+    file there is replaced."""
+    return write_atomic(writable(path), text)
+
+
+def save(blade: Blade, path: str | os.PathLike) -> Path:
+    """Write ``blade`` to ``path`` (TOML for ``.toml``, a CSV station table for ``.csv``), atomically."""
+    if isinstance(path, (str, os.PathLike)) and Path(path).suffix.lower() not in FORMATS:
+        raise InputError(f"path: cannot tell the format of {Path(path).name!r}; use a .toml or .csv file name",
+                         field="path", value=str(path))
+    path = writable(path)
     return write_atomic(path, dumps(blade, path.suffix))
 
 

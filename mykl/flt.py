@@ -322,7 +322,7 @@ def refuse_flap_lag_only(blade: Blade, axis: str, who: str) -> None:
     """An InputError when ``who``, an analysis with bending unknowns only, is asked for the "coupled" axis of a
     blade with torsion properties: `mykl.solve`'s "coupled" analysis of that blade is flap-lag-torsion, so the
     same request would silently answer for a different model."""
-    if axis == "coupled" and blade.has_torsion:
+    if isinstance(axis, str) and axis == "coupled" and blade.has_torsion:
         raise InputError(f"axis: {who} models flap-lag bending only, but this blade has torsion properties (gj), so "
                          "mykl.solve(axis='coupled') is a flap-lag-torsion analysis whose torsion and flap-torsion "
                          f"coupling {who} does not have; use the flatwise and edgewise axes, or a copy of the blade "

@@ -37,7 +37,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .checks import as_complex_array
+from .checks import as_complex_array, check_count
 from .errors import InputError, shown
 from .response import Response, readonly
 from .tables import Table
@@ -250,7 +250,7 @@ def _check_blades(blades) -> int:
     if isinstance(blades, bool) or not isinstance(blades, (int, np.integer)) or blades < 2:
         raise InputError(f"blades: {shown(blades)} is not a number of blades; give an integer >= 2",
                          field="blades", value=blades)
-    return int(blades)
+    return check_count("blades", blades, what="a number of blades")
 
 
 def hub_loads(root_loads: RootLoads, blades: int, dissimilar: Mapping[int, RootLoads] | None = None) -> HubLoads:

@@ -40,7 +40,6 @@ the torsion analyses only (``axis="torsion"`` and flap-lag-torsion).
 from __future__ import annotations
 
 import itertools
-import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
@@ -175,7 +174,7 @@ def _target(t) -> Target:
                          "omega=...), exactly one of per_rev and omega", field="targets", value=t)
     given = [t.margin] + [v for v in (t.per_rev, t.omega) if v is not None]  # margin is never optional
     numbers_ok = all(not isinstance(v, (bool, np.bool_)) and isinstance(v, (int, float, np.integer, np.floating))
-                     and math.isfinite(v) for v in given)
+                     and abs(v) < 1e300 for v in given)  # finite (and an int too large for a float is refused)
     mode_ok = isinstance(t.mode, (int, np.integer)) and not isinstance(t.mode, (bool, np.bool_)) and t.mode >= 1
     if not (mode_ok and numbers_ok) or not 0 < t.margin < 1 or (t.omega is not None and t.omega <= 0) \
             or (t.per_rev is not None and t.per_rev <= 0):

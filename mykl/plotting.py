@@ -5,8 +5,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
-from .checks import check_mode_numbers
-from .errors import InputError
+from .checks import check_choice, check_mode_numbers
 from .units import label
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -20,9 +19,7 @@ def plot_modes(result: ModalResult, ax=None, modes: Sequence[int] | None = None,
     """Plot mode shapes against radius, one line per mode (1-based ``modes``, default all)."""
     import matplotlib.pyplot as plt
 
-    if quantity not in _QUANTITIES:
-        raise InputError(f"quantity: unknown {quantity!r}; use one of {', '.join(_QUANTITIES)}", field="quantity",
-                         value=quantity)
+    check_choice("quantity", quantity, tuple(_QUANTITIES))
     n = result.n_modes
     modes = check_mode_numbers("modes", modes, n)
     if ax is None:

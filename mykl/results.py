@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from .checks import rad_s_to_cpm, rpm_to_rad_s
+from .files import save_text
 from .tables import Table
 from .units import label
 
@@ -179,7 +180,7 @@ class ModalResult:
     def to_json(self, path: str | Path | None = None) -> str:
         text = json.dumps(self.to_dict(), indent=2)
         if path is not None:
-            Path(path).write_text(text + "\n", encoding="utf-8")
+            save_text(path, text + "\n")
         return text
 
     def to_csv(self, path: str | Path | None = None) -> str:
@@ -200,7 +201,7 @@ class ModalResult:
                 w.writerow([k + 1, repr(float(self.cpm[k])), repr(float(r))] + vals)
         text = out.getvalue()
         if path is not None:
-            Path(path).write_text(text, encoding="utf-8")
+            save_text(path, text)
         return text
 
     def sensitivity(self, name: str) -> np.ndarray:

@@ -12,7 +12,7 @@ from typing import Any
 
 import numpy as np
 
-from .checks import as_number, check_finite
+from .checks import LIMITS, as_number, check_finite
 from .errors import BladeError, InputError, shown
 
 #: optional per-station section fields (torsion and offsets), None when not given
@@ -84,6 +84,10 @@ def tip_mass_changes(blade: Any, mass: float, cg_offset: float, flap_inertia: fl
                              field=key, value=value)
         values[key] = v
     e_t = check_finite("cg_offset", cg_offset)
+    if abs(e_t) > LIMITS["radius"].high:
+        raise BladeError(f"cg_offset: the tip mass's offset {shown(cg_offset)} is beyond any blade (at most "
+                         f"{LIMITS['radius'].high:g} length units, mykl.checks.LIMITS['radius'])", field="cg_offset",
+                         value=cg_offset)
     m_t = values["mass"]
     m = blade.mass.copy()
     e = blade.section("cg_offset").copy()

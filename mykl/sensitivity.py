@@ -121,7 +121,7 @@ def sensitivity(result: ModalResult, name: str, step: float = STEP) -> np.ndarra
         "pitch_link_stiffness", "hinge_offset" and "rpm"; rad/s per unit of the parameter, in the blade's
         units; read-only.
     """
-    if name not in NAMES:
+    if not isinstance(name, str) or name not in NAMES:
         raise InputError(f"name: unknown parameter {name!r}; use one of {', '.join(map(repr, NAMES))}",
                          field="name", value=name)
     if result.convention != "default":

@@ -7,6 +7,7 @@ from pathlib import Path
 from typing import Any, ClassVar
 
 from .checks import check_choice, check_mode_numbers
+from .files import save_text
 from .results import ModalResult
 from .units import label
 
@@ -45,7 +46,7 @@ class StationShapesResult(ModalResult):
                 rows.append(",".join([str(k + 1), repr(float(self.cpm[k])), repr(r)] + values))
         text = "\n".join(rows) + "\n"
         if path is not None:
-            Path(path).write_text(text, encoding="utf-8")
+            save_text(path, text)
         return text
 
     def plot(self, ax: Any = None, modes: Any = None, quantity: str | None = None) -> Any:

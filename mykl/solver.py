@@ -315,7 +315,7 @@ def default_method(convention: str, near: Sequence[float] | None = None) -> str:
     convention, whose relations are not symmetric, and for a warm start (``near=``, a feature
     of the transfer-matrix search).
     """
-    return "eigen" if convention == "default" and near is None else "transfer"
+    return "eigen" if isinstance(convention, str) and convention == "default" and near is None else "transfer"
 
 
 def solve(blade: Blade | str, rpm: float | None = None, axis: str = "flatwise", modes: int | None = None,

@@ -16,6 +16,10 @@ from typing import Any
 
 import numpy as np
 
+from .checks import did_you_mean
+from .errors import InputError, shown
+from .files import save_text
+
 
 @dataclass(frozen=True, eq=False)
 class Table:
@@ -61,8 +65,9 @@ class Table:
 
     def column(self, name: str) -> np.ndarray:
         """One column as an array (numbers) or an object array (text)."""
-        if name not in self.columns:
-            raise KeyError(f"column {name!r} not in {self.columns}")
+        if not isinstance(name, str) or name not in self.columns:
+            raise InputError(f"name: no column {shown(name)}{did_you_mean(name, self.columns)} (columns: "
+                             f"{', '.join(self.columns)})", field="name", value=name)
         vals = [r[name] for r in self.rows]
         try:
             return np.array(vals, dtype=float)
@@ -115,5 +120,5 @@ class Table:
             w.writerow([repr(float(r[c])) if isinstance(r[c], (float, np.floating)) else r[c] for c in self.columns])
         text = out.getvalue()
         if path is not None:
-            Path(path).write_text(text, encoding="utf-8")
+            save_text(path, text)
         return text

@@ -8,11 +8,22 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..checks import check_choice, check_counts
+from ..errors import InputError, shown
 from ..hub import reaching_harmonics
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..tables import Table
     from .result import FanResult
+
+def _crossings(crossings) -> bool:
+    """True when there are crossings to mark: ``crossings`` is None or a `FanResult.crossings` table."""
+    from ..tables import Table
+
+    if crossings is not None and not isinstance(crossings, Table):
+        raise InputError(f"crossings: {shown(crossings)[:60]} is not a crossings table; give FanResult.crossings(...)",
+                         field="crossings", value=crossings)
+    return crossings is not None and len(crossings) > 0
+
 
 def plot_fan(result: FanResult, ax=None, per_rev: int | Iterable[int] = 8, unit: str = "cpm",
              crossings: Table | None = None):
@@ -74,7 +85,7 @@ def plot_fan(result: FanResult, ax=None, per_rev: int | Iterable[int] = 8, unit:
         ax.axvline(result.operating_rpm, color="k", lw=1.0, ls="-.", zorder=1)
         ax.annotate(f"operating {result.operating_rpm:g} RPM", (result.operating_rpm, 0.98), rotation=90,
                     xycoords=ax.get_xaxis_transform(), fontsize=8, ha="right", va="top")
-    if crossings is not None and len(crossings):
+    if _crossings(crossings):
         ax.plot(crossings.column("rpm"), crossings.column("cpm") * scale, "o", ms=4, mfc="none", mec="k",
                 label="n/rev crossing")
     ax.set_xlim(rpm[0], rpm[-1] * 1.06)
