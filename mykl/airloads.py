@@ -38,7 +38,7 @@ from typing import Any
 import numpy as np
 
 from .blade import Blade, resolve
-from .checks import as_complex_array, check_finite, check_positive, rad_s_to_cpm, rpm_to_rad_s, speed_of
+from .checks import as_complex_array, check_choice, check_finite, check_positive, rad_s_to_cpm, rpm_to_rad_s, speed_of
 from .errors import InputError, shown
 from .response import readonly
 from .units import IPS_TO_SI, label
@@ -108,9 +108,7 @@ class Airloads:
         if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or not 0 <= n <= top:
             raise InputError(f"n: {shown(n)} is not a computed harmonic; give an integer 0..{top}", field="n",
                              value=n)
-        if axis not in ("flatwise", "edgewise", "coupled"):
-            raise InputError(f"axis: {shown(axis)}; use 'flatwise', 'edgewise' or 'coupled'", field="axis", value=axis)
-        if axis == "coupled":
+        if check_choice("axis", axis, ("flatwise", "edgewise", "coupled")) == "coupled":
             return readonly(np.stack([self.flatwise[n], self.edgewise[n]], axis=1))
         return (self.flatwise if axis == "flatwise" else self.edgewise)[n]
 
@@ -124,9 +122,9 @@ class Airloads:
         """Amplitude of each harmonic's load per station against radius; returns the axes."""
         import matplotlib.pyplot as plt
 
+        data = self.flatwise if check_choice("axis", axis, ("flatwise", "edgewise")) == "flatwise" else self.edgewise
         if ax is None:
             _, ax = plt.subplots(figsize=(7, 4))
-        data = self.flatwise if axis == "flatwise" else self.edgewise
         for n in self.harmonics:
             ax.plot(self.blade.radius, np.abs(data[n]), marker=".", label=f"{n}/rev")
         ax.set_xlabel(f"radius r ({label(self.blade.units, 'length')})")

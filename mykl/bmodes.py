@@ -48,6 +48,7 @@ tip-mass offset of zero).
 from __future__ import annotations
 
 import math
+import os
 import shlex
 from dataclasses import dataclass
 from pathlib import Path
@@ -55,7 +56,8 @@ from typing import Any
 
 import numpy as np
 
-from .errors import InputError
+from .checks import check_count, check_flag
+from .errors import InputError, shown
 
 COLUMNS = ("sec_loc", "str_tw", "tw_iner", "mass_den", "flp_iner", "edge_iner", "flp_stff", "edge_stff",
            "tor_stff", "axial_stff", "cg_offst", "sc_offst", "tc_offst")
@@ -365,6 +367,12 @@ def from_bmodes(path: str | Path, segments: int | None = None, rigid_axial: bool
     """
     from .blade import Blade
 
+    if not isinstance(path, (str, os.PathLike)):
+        raise InputError(f"path: {shown(path)} is not a file path; give the .bmi main input file", field="path",
+                         value=path)
+    check_flag("rigid_axial", rigid_axial)
+    if segments is not None:
+        check_count("segments", segments, what="a number of segments")
     deck = read_deck(path)
     _check_main(deck)
     _check_sections(deck, rigid_axial)
@@ -373,9 +381,6 @@ def from_bmodes(path: str | Path, segments: int | None = None, rigid_axial: bool
         if nodes[0] != 0 or nodes[-1] != 1 or np.any(np.diff(nodes) <= 0):
             raise _fail(deck.path, deck.lines["el_loc"], "el_loc", "el_loc must increase from 0 to 1")
     else:
-        if isinstance(segments, bool) or not isinstance(segments, (int, np.integer)) or segments < 1:
-            raise InputError(f"segments: {segments!r} is not a number of segments; give an integer >= 1",
-                             field="segments", value=segments)
         nodes = np.linspace(0.0, 1.0, int(segments) + 1)
     v = deck.values
     blade = Blade(**lump(deck, nodes), root="hingeless", units="si", name=deck.path.stem,

@@ -46,7 +46,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .blade import Blade, resolve
-from .checks import RPM_TO_RAD_S, check_choice, check_indices, check_positive, speed_of
+from .checks import RPM_TO_RAD_S, as_array, check_choice, check_indices, check_positive, speed_of
 from .errors import InputError
 from .stiffness_regions import PitchLink, Region, ResolvedRegion, factor_gradient, resolve_regions, scaled
 from .units import label
@@ -126,9 +126,9 @@ class PlacementResult:
 
         from .fans import fan
 
+        speeds = np.linspace(0.0, 1.2 * self.rpm, 31) if rpm is None else as_array("rpm", rpm)
         if ax is None:
             _, ax = plt.subplots(figsize=(7, 5))
-        speeds = np.linspace(0.0, 1.2 * self.rpm, 31) if rpm is None else np.asarray(rpm, dtype=float)
         n = max(t.mode for t in self.targets) + 1
         before = fan(self.blade, speeds, axis=self.axis, modes=n, progress=False)
         after = fan(self.tuned, speeds, axis=self.axis, modes=n, progress=False)

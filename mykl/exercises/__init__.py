@@ -199,7 +199,11 @@ def grade(key: str, answer: Any, *, hints: dict[float, str] | None = None) -> Fe
 
     ``hints`` maps extra constant factors to hint texts (a wrong answer off by that factor gets it).
     """
-    ex = registry().get(key)
+    ex = registry().get(key) if isinstance(key, str) else None
+    if hints is not None and (not isinstance(hints, dict) or not all(isinstance(k, (int, float)) and
+                                                                     isinstance(v, str) for k, v in hints.items())):
+        raise InputError(f"hints: {shown(hints)[:60]} is not a dict of {{factor: hint text}}", field="hints",
+                         value=hints)
     if ex is None:
         known = sorted(registry())
         raise InputError(f"key: no exercise {shown(key)}{did_you_mean(key, known)} (known: {', '.join(known)})",
