@@ -40,6 +40,7 @@ import numpy as np
 from .blade import Blade, resolve
 from .checks import as_complex_array, check_choice, check_finite, check_positive, rad_s_to_cpm, rpm_to_rad_s, speed_of
 from .errors import InputError, shown
+from .plotting import axes_of
 from .response import readonly
 from .units import IPS_TO_SI, label
 
@@ -120,11 +121,9 @@ class Airloads:
 
     def plot(self, ax=None, axis: str = "flatwise"):
         """Amplitude of each harmonic's load per station against radius; returns the axes."""
-        import matplotlib.pyplot as plt
 
         data = self.flatwise if check_choice("axis", axis, ("flatwise", "edgewise")) == "flatwise" else self.edgewise
-        if ax is None:
-            _, ax = plt.subplots(figsize=(7, 4))
+        ax = axes_of(ax, (7, 4))
         for n in self.harmonics:
             ax.plot(self.blade.radius, np.abs(data[n]), marker=".", label=f"{n}/rev")
         ax.set_xlabel(f"radius r ({label(self.blade.units, 'length')})")

@@ -266,9 +266,14 @@ class GroundResonance:
     def plot(self, axes=None):
         """Fixed-frame frequencies (top) and growth rates (bottom) against rotor speed; returns the two axes."""
         import matplotlib.pyplot as plt
+        from matplotlib.axes import Axes
 
         if axes is None:
             _, axes = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+        elif not (isinstance(axes, Sequence | np.ndarray) and len(axes) == 2
+                  and all(isinstance(a, Axes) for a in axes)):
+            raise InputError(f"axes: {shown(axes)[:60]} is not a pair of matplotlib Axes (frequency, growth rate)",
+                             field="axes", value=axes)
         top, bottom = axes
         s = self.eigenvalues
         up = s.imag > 0

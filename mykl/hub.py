@@ -39,6 +39,7 @@ import numpy as np
 
 from .checks import as_complex_array, check_count
 from .errors import InputError, shown
+from .plotting import axes_of
 from .response import Response, readonly
 from .tables import Table
 from .units import check_units, label
@@ -229,10 +230,8 @@ class HubLoads:
 
     def plot(self, ax=None):
         """Bar chart of the force amplitudes by fixed-frame harmonic; returns the axes."""
-        import matplotlib.pyplot as plt
 
-        if ax is None:
-            _, ax = plt.subplots(figsize=(7, 4))
+        ax = axes_of(ax, (7, 4))
         p = self.harmonics
         amp = self.amplitudes()
         for i, (k, name) in enumerate((("fx", "Fx"), ("fy", "Fy"), ("fz", "Fz"))):

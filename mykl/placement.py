@@ -48,6 +48,7 @@ import numpy as np
 from .blade import Blade, resolve
 from .checks import RPM_TO_RAD_S, as_array, check_choice, check_indices, check_positive, speed_of
 from .errors import InputError
+from .plotting import axes_of
 from .stiffness_regions import PitchLink, Region, ResolvedRegion, factor_gradient, resolve_regions, scaled
 from .units import label
 
@@ -122,13 +123,11 @@ class PlacementResult:
 
     def plot(self, ax=None, rpm: Sequence[float] | None = None, per_rev: int = 8):
         """Fan diagram of the tuned blade (solid) over the original (dashed); returns the axes."""
-        import matplotlib.pyplot as plt
 
         from .fans import fan
 
         speeds = np.linspace(0.0, 1.2 * self.rpm, 31) if rpm is None else as_array("rpm", rpm)
-        if ax is None:
-            _, ax = plt.subplots(figsize=(7, 5))
+        ax = axes_of(ax, (7, 5))
         n = max(t.mode for t in self.targets) + 1
         before = fan(self.blade, speeds, axis=self.axis, modes=n, progress=False)
         after = fan(self.tuned, speeds, axis=self.axis, modes=n, progress=False)

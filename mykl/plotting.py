@@ -3,13 +3,31 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from .checks import check_choice, check_mode_numbers
+from .errors import InputError, shown
 from .units import label
 
 if TYPE_CHECKING:  # pragma: no cover
     from .results import ModalResult
+
+def axes_of(ax: Any, figsize: tuple[float, float] | None = None) -> Any:
+    """The matplotlib axes to draw on: ``ax`` itself, a new figure's when ``ax`` is None, else an InputError.
+
+    Every ``plot(ax=...)`` of the package takes its axes here, so an argument that is not a matplotlib
+    ``Axes`` is refused naming ``ax`` instead of failing inside matplotlib.
+    """
+    import matplotlib.pyplot as plt
+    from matplotlib.axes import Axes
+
+    if ax is None:
+        return plt.subplots(figsize=figsize)[1]
+    if not isinstance(ax, Axes):
+        raise InputError(f"ax: {shown(ax)[:60]} is not a matplotlib Axes; give one (e.g. plt.subplots()[1]) or "
+                         "leave it out for a new figure", field="ax", value=ax)
+    return ax
+
 
 _QUANTITIES = {"deflection": "deflection / tip deflection", "slope": "slope per unit tip deflection",
                "moment": "bending moment per unit tip deflection", "shear": "shear per unit tip deflection"}
@@ -17,13 +35,11 @@ _QUANTITIES = {"deflection": "deflection / tip deflection", "slope": "slope per 
 
 def plot_modes(result: ModalResult, ax=None, modes: Sequence[int] | None = None, quantity: str = "deflection"):
     """Plot mode shapes against radius, one line per mode (1-based ``modes``, default all)."""
-    import matplotlib.pyplot as plt
 
     check_choice("quantity", quantity, tuple(_QUANTITIES))
     n = result.n_modes
     modes = check_mode_numbers("modes", modes, n)
-    if ax is None:
-        _, ax = plt.subplots(figsize=(7, 4.2))
+    ax = axes_of(ax, (7, 4.2))
     sh = result.shapes
     data = getattr(sh, quantity)
     for k in modes:

@@ -28,6 +28,7 @@ from .blade import Blade
 from .checks import as_array, check_counts, check_flag, check_mode_numbers, check_positive
 from .errors import InputError, shown
 from .options import DEFAULT_MODES
+from .plotting import axes_of
 from .solver import solve as _solve
 from .tables import Table
 
@@ -199,11 +200,9 @@ def convergence(family: Callable[[int], Blade], refinements: Sequence[int], rpm:
 
 def plot_convergence(study: ConvergenceStudy, ax=None, modes: Sequence[int] | None = None):
     """Log-log plot of relative frequency error against the number of stations (matplotlib, lazy)."""
-    import matplotlib.pyplot as plt
 
     ks = [m - 1 for m in check_mode_numbers("modes", modes, study.transfer.shape[1])]
-    if ax is None:
-        _, ax = plt.subplots()
+    ax = axes_of(ax)
     x = study.stations
     for k in ks:
         (line,) = ax.loglog(x, study.errors_transfer[:, k], "o-", label=f"transfer matrix, mode {k + 1}")

@@ -8,6 +8,7 @@ from typing import Any, ClassVar
 
 from .checks import check_choice, check_mode_numbers
 from .files import save_text
+from .plotting import axes_of
 from .results import ModalResult
 from .units import label
 
@@ -51,12 +52,10 @@ class StationShapesResult(ModalResult):
 
     def plot(self, ax: Any = None, modes: Any = None, quantity: str | None = None) -> Any:
         """One shape quantity (default the first of ``QUANTITIES``) against radius; returns the axes."""
-        import matplotlib.pyplot as plt
 
         quantity = check_choice("quantity", self.QUANTITIES[0] if quantity is None else quantity, self.QUANTITIES)
         modes = check_mode_numbers("modes", modes, self.n_modes)  # 1-based, every mode when None
-        if ax is None:
-            _, ax = plt.subplots()
+        ax = axes_of(ax)
         values = getattr(self.shapes, quantity)
         for k in (m - 1 for m in modes):
             ax.plot(self.shapes.radius, values[k], marker=".",

@@ -10,6 +10,7 @@ import numpy as np
 from ..checks import check_choice, check_counts
 from ..errors import InputError, shown
 from ..hub import reaching_harmonics
+from ..plotting import axes_of
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..tables import Table
@@ -42,8 +43,7 @@ def plot_fan(result: FanResult, ax=None, per_rev: int | Iterable[int] = 8, unit:
     ns = check_counts("per_rev", per_rev, what="an n/rev harmonic")
     if isinstance(per_rev, (int, np.integer)):
         ns = list(range(1, ns[0] + 1))
-    if ax is None:
-        _, ax = plt.subplots(figsize=(8, 5.5))
+    ax = axes_of(ax, (8, 5.5))
     rpm = result.rpm
     y = result.cpm * scale
     top = float(np.nanmax(y)) * 1.08 if y.size else 1.0
