@@ -38,7 +38,16 @@ from typing import Any
 import numpy as np
 
 from .blade import Blade, resolve
-from .checks import as_complex_array, check_choice, check_finite, check_positive, rad_s_to_cpm, rpm_to_rad_s, speed_of
+from .checks import (
+    as_complex_array,
+    check_choice,
+    check_count,
+    check_finite,
+    check_positive,
+    rad_s_to_cpm,
+    rpm_to_rad_s,
+    speed_of,
+)
 from .errors import InputError, shown
 from .plotting import axes_of
 from .response import readonly
@@ -186,7 +195,7 @@ def blade_element(blade: Blade | str, rpm: float | None = None, *, chord: float,
     if isinstance(harmonics, bool) or not isinstance(harmonics, (int, np.integer)) or harmonics < 0:
         raise InputError(f"harmonics: {shown(harmonics)} is not a harmonic number >= 0", field="harmonics",
                          value=harmonics)
-    if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples <= 2 * harmonics:
+    if check_count("samples", samples, what="a number of azimuths") <= 2 * harmonics:
         raise InputError(f"samples: {shown(samples)}; give an integer > 2 x harmonics", field="samples",
                          value=samples)
     R = blade.tip_radius

@@ -320,7 +320,8 @@ class Blade:
                        ei_edge=np.full(segments + 1, float(ei_e)), root=root, units=units,
                        twist=None if twist == 0.0 and math.copysign(1.0, twist) > 0 else  # None: zeros
                        twist * (radius - root_radius) / length,
-                       name=name or f"uniform {root} blade, {segments} segments", **kwargs)
+                       name=(name or f"uniform {root} blade, {segments} segments") if isinstance(name, str) else name,
+                       **kwargs)
         except InputError as exc:
             if exc.field != "mass":
                 raise

@@ -383,8 +383,12 @@ def from_bmodes(path: str | Path, segments: int | None = None, rigid_axial: bool
     else:
         nodes = np.linspace(0.0, 1.0, int(segments) + 1)
     v = deck.values
-    blade = Blade(**lump(deck, nodes), root="hingeless", units="si", name=deck.path.stem,
-                  source=f"BModes deck {deck.path.name}", nominal_rpm=v["rot_rpm"] * v["rpm_mult"])
+    try:
+        blade = Blade(**lump(deck, nodes), root="hingeless", units="si", name=deck.path.stem,
+                      source=f"BModes deck {deck.path.name}", nominal_rpm=v["rot_rpm"] * v["rpm_mult"])
+    except InputError as exc:  # a lumped value out of range: say which deck (its section file and multipliers)
+        raise InputError(f"{exc.field}: {deck.path.name} and {deck.section_path.name}, lumped onto stations: "
+                         f"{str(exc).partition(': ')[2]}", field=exc.field, value=exc.value) from None
     if v["tip_mass"] > 0:
         blade = blade.with_tip_mass(v["tip_mass"], cg_offset=v["cm_loc"], flap_inertia=v["iyy_tip"],
                                     lag_inertia=v["ixx_tip"])

@@ -31,6 +31,8 @@ input                    low            high         unit             why this r
 ``speeds``               2              1001         rotor speeds     a fan of 1001 speeds takes minutes
 ``per_rev``              1              50           n/rev lines      fan diagram excitation lines
 ``blades``               1              1000         blades           a rotor's blade count (fans: tens)
+``elements``             1              1000         per segment      FE elements per transfer-matrix segment
+``samples``              3              1e6          azimuths         FFT samples of one revolution (airloads)
 ``margin``               0              100          percent          placement margin of a fan
 ``xtol``                 1e-15          0.1          relative         a crossing's speed: rounding to a tenth
 ``port``                 1              65535        TCP port         the web app's port on 127.0.0.1
@@ -95,6 +97,8 @@ LIMITS = MappingProxyType({
     "speeds": Limit(2, 1001, "rotor speeds", "a fan of 1001 speeds takes minutes"),
     "per_rev": Limit(1, 50, "n/rev lines", "fan diagram excitation lines"),
     "blades": Limit(1, 1000, "blades", "a rotor's blade count"),
+    "elements": Limit(1, 1000, "elements per segment", "FE elements per transfer-matrix segment"),
+    "samples": Limit(3, 1_000_000, "azimuths", "FFT samples of one revolution"),
     "margin": Limit(0.0, 100.0, "percent", "placement margin"),
     "xtol": Limit(1e-15, 0.1, "relative", "a root's tolerance: from rounding to a tenth of the value"),
     "port": Limit(1, 65535, "", "TCP ports"),

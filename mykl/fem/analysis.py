@@ -8,8 +8,8 @@ from collections.abc import Sequence
 import numpy as np
 
 from ..blade import Blade, resolve
-from ..checks import as_array, check_choice, check_modes, check_pitch, speed_of
-from ..errors import InputError, shown
+from ..checks import as_array, check_choice, check_count, check_modes, check_pitch, speed_of
+from ..errors import InputError
 from ..flt import refuse_flap_lag_only
 from ..options import DEFAULT_MODES, SolverOptions, options_of
 from ..results import ModalResult
@@ -21,10 +21,7 @@ AXES = ("flatwise", "edgewise", "coupled")
 
 
 def _check_elements(n) -> int:
-    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
-        raise InputError(f"elements_per_segment: {shown(n)} is not an integer >= 1", field="elements_per_segment",
-                         value=n)
-    return int(n)
+    return check_count("elements_per_segment", n, "elements", "a number of elements per segment")
 
 
 def _check_point_masses(point_masses, n_stations: int) -> np.ndarray:
