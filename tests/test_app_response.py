@@ -98,3 +98,26 @@ def test_read_response_reports_every_field_at_once():
     ok = read_response({"load_shape": "uniform", "load_amplitude": "-2", "harmonic": "0"}, blade)
     assert ok.ok and ok.args["harmonic"] == 0
     np.testing.assert_array_equal(ok.args["load"], airloads.uniform(blade, -2.0))
+
+
+def test_panel_coupled_axis_shows_the_flap_and_the_lag_of_a_flatwise_load():
+    app = BladeDesigner(background=False, fan=False)
+    app.set(axis="coupled", pitch="8")  # the solved analysis: coupled, at 8 deg collective
+    app.response_axis.value = "coupled"
+    app.harmonic.value = "3"
+    app.loss_factor.value = "0.02"
+    load = airloads.uniform(app.blade, 1.0)
+    ref = mykl.respond(app.blade, app.result.rpm, np.stack([load, np.zeros_like(load)], axis=1), harmonic=3,
+                       axis="coupled", pitch=8.0, damping=0.02)
+    res = app.response_result
+    assert res is not None and res.axis == "coupled" and res.pitch == 8.0
+    np.testing.assert_array_equal(res.deflection, ref.deflection)
+    shown = app.shown_response()
+    for k, suffix in enumerate(("", "_lag")):
+        assert shown["tip" + suffix] == abs(ref.tip[k])
+        assert shown["phase" + suffix] == math.degrees(float(np.angle(ref.tip[k])))
+        assert shown["shear" + suffix] == abs(ref.root_shear[k])
+        assert shown["moment" + suffix] == abs(ref.root_moment[k])
+    assert shown["tip_lag"] > 0 and "pitch 8 deg" in app.response_values.value  # the pitch makes it lag
+    app.response_axis.value = "flatwise"  # back: one direction again
+    assert set(app.shown_response()) == {"tip", "phase", "shear", "moment"}

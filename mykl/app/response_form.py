@@ -10,7 +10,8 @@ Fields (texts or choices, as the widgets hold them)
     ``harmonic``
         ``n``, a whole number 0..10 (per rev; 0 is the static load);
     ``response_axis``
-        "flatwise" or "edgewise";
+        "flatwise", "edgewise" or "coupled" (flap and lag together through the twist and the pitch
+        of the solved analysis; the load then acts flatwise, +Z, and the lag it makes is the coupling);
     ``loss_factor``
         structural loss factor ``g >= 0`` (``EI (1 + i g)``; empty or 0: undamped but for the
         blade's lag damper).
@@ -39,6 +40,7 @@ __all__ = ["RESPONSE_DEFAULTS", "MAX_HARMONIC", "ResponseReading", "read_respons
 
 MAX_HARMONIC = 10
 LOAD_SHAPES = ("uniform", "linear")
+RESPONSE_AXES = ("flatwise", "edgewise", "coupled")
 RESPONSE_DEFAULTS = {"load_shape": "uniform", "load_amplitude": "1", "harmonic": "1",
                      "response_axis": "flatwise", "loss_factor": "0"}
 
@@ -59,8 +61,8 @@ class ResponseReading:
     Attributes
     ----------
     args : dict
-        ``load`` (station forces, root first, the blade's force unit), ``harmonic``, ``axis``,
-        ``damping`` (empty when there are problems).
+        ``load`` (station forces, root first, the blade's force unit; coupled: (stations, 2) columns
+        [+Z, +X], the load in the first), ``harmonic``, ``axis``, ``damping`` (empty when there are problems).
     problems : dict of str to str
         Panel field -> what is wrong and the fix.
     """
@@ -122,12 +124,16 @@ def read_response(values: Mapping[str, Any], blade: Blade) -> ResponseReading:
     shape = v["load_shape"]
     if shape not in LOAD_SHAPES:
         problems["load_shape"] = f"Load shape: {shape!r}; choose uniform or linear."
+    if v["response_axis"] not in RESPONSE_AXES:
+        problems["response_axis"] = f"Response axis: {v['response_axis']!r}; choose flatwise, edgewise or coupled."
     if problems:
         return ResponseReading(problems=problems)
     try:
         load = _load(blade, shape, float(parsed["load_amplitude"]))
     except InputError as exc:
         return ResponseReading(problems=dict([response_problem(exc)]))
+    if v["response_axis"] == "coupled":  # the load out of the plane of rotation: [F_Z, F_X] per station
+        load = np.stack([load, np.zeros_like(load)], axis=1)
     return ResponseReading({"load": load, "harmonic": parsed["harmonic"], "axis": v["response_axis"],
                             "damping": float(parsed["loss_factor"])})
 

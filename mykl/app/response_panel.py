@@ -3,7 +3,8 @@
 The user picks a load shape (uniform or linear, `mykl.airloads`), its amplitude (force per
 length), the harmonic n (0..10 per rev), the axis and a structural loss factor; the panel
 shows the tip deflection (amplitude and phase), the root shear and the root moment with their
-units, and the amplitude and phase along the span (`mykl.Response.plot`, rendered with
+units (the coupled axis: flap and lag each, under a flatwise load, at the solved analysis's
+pitch), and the amplitude and phase along the span (`mykl.Response.plot`, rendered with
 `mykl.widgets.base.png` like the app's other figures). It follows the blade and the rotor speed
 of the solved result. `mykl.app.response_form` reads the fields; `mykl.respond` computes. An
 unbounded (undamped resonant) case is a `mykl.InputError` of the core, shown next to the
@@ -48,7 +49,7 @@ class ResponsePanel:
         self.load_amplitude = self._text("load_amplitude", d["load_amplitude"], width="100px")
         self.harmonic = self._text("harmonic", d["harmonic"], width="60px")
         self.response_axis = self._choice("response_axis", W.ToggleButtons(
-            options=["flatwise", "edgewise"], value=d["response_axis"], style={"button_width": "80px"}))
+            options=["flatwise", "edgewise", "coupled"], value=d["response_axis"], style={"button_width": "80px"}))
         self.loss_factor = self._text("loss_factor", d["loss_factor"], width="60px")
         self._amplitude_unit = W.HTML(layout=W.Layout(width="80px"))
         amp_row = self._row("load_amplitude", "load amplitude", self.load_amplitude, None,
@@ -66,7 +67,8 @@ class ResponsePanel:
             self._row("load_shape", "load shape", self.load_shape, None, "uniform, or linear from 0 at the root"),
             amp_row,
             self._row("harmonic", "harmonic n (per rev)", self.harmonic, None, "0 (static) to 10"),
-            self._row("response_axis", "response axis", self.response_axis, None, "flatwise or edgewise"),
+            self._row("response_axis", "response axis", self.response_axis, None,
+                      "flatwise, edgewise, or coupled (a flatwise load; the twist and pitch above make it lag)"),
             self._row("loss_factor", "loss factor g", self.loss_factor, None,
                       "structural damping, EI (1 + i g); 0: undamped (the lag damper still acts edgewise)"),
             self._message("response_general"), self.response_values,
@@ -95,10 +97,13 @@ class ResponsePanel:
         if not reading.ok:
             self._response_failed(reading.problems)
             return
+        args = dict(reading.args)
+        if args["axis"] == "coupled":
+            args["pitch"] = float(getattr(self.result, "pitch", 0.0) or 0.0)  # the solved analysis's pitch
 
         def work() -> None:
             try:
-                res = respond(blade, rpm, **reading.args)
+                res = respond(blade, rpm, **args)
                 image = _png(res, self.response_quantity.value)
             except InputError as exc:
                 with self._lock:
@@ -126,16 +131,11 @@ class ResponsePanel:
         self._response_messages({})
         self.response_plot.value = image
         self.response_plot.layout.display = None
-        u = res.blade.units
-        length, force = label(u, "length"), label(u, "force")
-        rows = [("tip deflection", "mykl-response-tip", abs(res.tip), length),
-                ("tip phase", "mykl-response-phase", math.degrees(float(np.angle(res.tip))), "deg"),
-                ("root shear", "mykl-response-shear", abs(res.root_shear), force),
-                ("root moment", "mykl-response-moment", abs(res.root_moment), f"{force} {length}")]
         body = "".join(f"<tr><td>{name}</td><td class='{cls}' data-value='{value!r}'>{value:.5g}</td>"
-                       f"<td>{unit}</td></tr>" for name, cls, value, unit in rows)
+                       f"<td>{unit}</td></tr>" for name, cls, value, unit in _rows(res))
         rate = "static (at rest)" if math.isnan(res.harmonic) else f"{res.harmonic:g}/rev"
-        self.response_values.value = (f"<small>{res.axis}, {rate} = {res.omega:.4g} rad/s at {res.rpm:g} RPM, "
+        where = f", pitch {res.pitch:g} deg" if res.axis == "coupled" else ""
+        self.response_values.value = (f"<small>{res.axis}{where}, {rate} = {res.omega:.4g} rad/s at {res.rpm:g} RPM, "
                                       f"g = {res.damping:g} (amplitudes; phase against the load's cosine)"
                                       f"</small><table class='mykl-freq'>{body}</table>")
 
@@ -149,6 +149,26 @@ class ResponsePanel:
 
         return {m.group(1): float(m.group(2)) for m in
                 re.finditer(r"class='mykl-response-(\w+)' data-value='([^']+)'", self.response_values.value)}
+
+
+def _rows(res: Response) -> list[tuple[str, str, float, str]]:
+    """(label, class, value, unit) of the shown numbers; coupled: the flap (Z) and the lag (X) of each."""
+    u = res.blade.units
+    length, force = label(u, "length"), label(u, "force")
+    parts = [("tip deflection", "tip", res.tip, length), ("root shear", "shear", res.root_shear, force),
+             ("root moment", "moment", res.root_moment, f"{force} {length}")]
+    if res.axis != "coupled":
+        tip = complex(res.tip)
+        return [("tip deflection", "mykl-response-tip", abs(tip), length),
+                ("tip phase", "mykl-response-phase", math.degrees(float(np.angle(tip))), "deg"),
+                *[(name, f"mykl-response-{key}", abs(value), unit) for name, key, value, unit in parts[1:]]]
+    rows = []
+    for k, (direction, suffix) in enumerate((("flap", ""), ("lag", "_lag"))):
+        for name, key, value, unit in parts:
+            rows.append((f"{name}, {direction}", f"mykl-response-{key}{suffix}", float(abs(value[k])), unit))
+        rows.insert(len(rows) - 2, (f"tip phase, {direction}", f"mykl-response-phase{suffix}",
+                                    math.degrees(float(np.angle(res.tip[k]))), "deg"))
+    return rows
 
 
 def _png(res: Response, quantity: str) -> bytes:
