@@ -286,7 +286,8 @@ def place(blade: Blade | str, rpm: float | None, targets, stations: Sequence[int
     stations : indices (root first) where tuning mass may be added; default every station outboard of
         the root, or none when ``stiffness`` is given (then give them to combine mass and stiffness).
     axis : "flatwise", "edgewise", "coupled" or "torsion" (stiffness regions on "gj" and the pitch link only:
-        torsion does not depend on the station masses).
+        the uncoupled torsion feels the station masses only through the trapeze effect, and takes no tuning
+        masses).
     max_mass : float, optional
         Upper bound of the mass added at any one station (mass units); default the blade's total mass.
     stiffness : Region, PitchLink or a sequence of them, optional
@@ -315,7 +316,8 @@ def place(blade: Blade | str, rpm: float | None, targets, stations: Sequence[int
     kind = "flt" if axis == "coupled" and blade.has_torsion else axis
     regions = () if stiffness is None else resolve_regions(blade, stiffness, kind)
     if axis == "torsion" and (not regions or stations is not None):
-        raise InputError("stations: the uncoupled torsion analysis does not depend on the station masses; give "
+        raise InputError("stations: tuning masses are not placed in the uncoupled torsion analysis (it feels the "
+                         "station masses only through the trapeze effect of their tension); give "
                          "stiffness=[mykl.Region(..., fields=('gj',))] and/or mykl.PitchLink(bounds=...) and no "
                          "stations (or axis='coupled')",
                          field="stations" if stations is not None else "stiffness", value=stations)

@@ -127,7 +127,7 @@ def test_torsion_frequency_placed_by_the_whole_blade_gj_is_the_square_of_the_fre
     np.testing.assert_allclose(mykl.solve(rod.replace(gj=1.21 * rod.gj), 0.0, "torsion", modes=2).omega,
                                1.1 * w, rtol=1e-12)
     assert "rad/s" in repr(p) and np.isnan(p.per_rev_after).all()
-    with pytest.raises(mykl.InputError) as exc:  # torsion does not depend on the station masses
+    with pytest.raises(mykl.InputError) as exc:  # no tuning masses in the uncoupled torsion
         mykl.place(rod, 0.0, [mykl.Target(mode=1, omega=1.1 * w[0])], axis="torsion", stations=[5])
     assert exc.value.field == "stations"
     with pytest.raises(mykl.InputError) as exc:
