@@ -24,6 +24,7 @@ import copy
 import shutil
 from collections.abc import Iterable
 from pathlib import Path
+from typing import Any
 
 import nbformat
 
@@ -114,6 +115,7 @@ def write_edition(outdir: str | Path, *, instructor: bool = False, notebooks: st
     if clash and not force:
         raise InputError(f"outdir: {len(clash)} notebook(s) already there ({clash[0].name}, ...); "
                          "choose an empty folder or pass --force to overwrite them", field="outdir", value=str(out))
+    editions = {} if instructor else {path: student_notebook(_read(path)) for path in paths}  # all read first
     out.mkdir(parents=True, exist_ok=True)
     written = []
     for path in paths:
@@ -121,9 +123,18 @@ def write_edition(outdir: str | Path, *, instructor: bool = False, notebooks: st
         if instructor:
             shutil.copyfile(path, target)
         else:
-            nbformat.write(student_notebook(nbformat.read(path, as_version=4)), target)
+            nbformat.write(editions[path], target)
         written.append(target)
     return written
+
+
+def _read(path: Path) -> Any:
+    """A source notebook (nbformat 4), or an InputError naming it: not UTF-8, not JSON, not a notebook."""
+    try:
+        return nbformat.read(path, as_version=4)
+    except (UnicodeDecodeError, ValueError, KeyError, TypeError, AttributeError, nbformat.ValidationError) as exc:
+        raise InputError(f"notebooks: {path.name} is not a readable Jupyter notebook ({type(exc).__name__}: "
+                         f"{str(exc)[:120]}); nothing was written", field="notebooks", value=str(path)) from None
 
 
 def _command(args: argparse.Namespace) -> int:

@@ -85,6 +85,22 @@ def test_bad_source_folder_is_an_input_error(tmp_path: Path) -> None:
         write_edition(tmp_path / "out", names=["99_nothing"])
 
 
+@pytest.mark.parametrize("content", [b"{not json", b"{}", b"\xff\xfe", b"[1, 2]"],
+                         ids=["not JSON", "not a notebook", "not UTF-8", "a list"])
+def test_a_broken_source_notebook_is_refused_before_anything_is_written(tmp_path: Path, content: bytes,
+                                                                        capsys: pytest.CaptureFixture[str]) -> None:
+    source = tmp_path / "nb"
+    source.mkdir()
+    nbformat.write(new_notebook(cells=[_tagged("x = 1", "solution")]), source / "01_good.ipynb")
+    (source / "02_broken.ipynb").write_bytes(content)
+    with pytest.raises(InputError, match="02_broken.ipynb") as info:
+        write_edition(tmp_path / "out", notebooks=source)
+    assert info.value.field == "notebooks" and not (tmp_path / "out").exists()
+    assert main(["student-edition", str(tmp_path / "out"), "--notebooks", str(source)]) == 2
+    out, err = capsys.readouterr()
+    assert out == "" and "02_broken.ipynb" in err and "Traceback" not in err
+
+
 # --------------------------------------------------------------------------- the chapters' format
 
 def _cells(path: Path) -> list[nbformat.NotebookNode]:
