@@ -270,7 +270,7 @@ class GroundResonance:
 
         if axes is None:
             _, axes = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
-        elif not (isinstance(axes, Sequence | np.ndarray) and len(axes) == 2
+        elif not (isinstance(axes, Sequence | np.ndarray) and np.ndim(axes) == 1 and len(axes) == 2
                   and all(isinstance(a, Axes) for a in axes)):
             raise InputError(f"axes: {shown(axes)[:60]} is not a pair of matplotlib Axes (frequency, growth rate)",
                              field="axes", value=axes)

@@ -29,7 +29,7 @@ from ..eigen_speeds import batched, solve_speeds
 from ..errors import InputError
 from ..flt import needs_torsion
 from ..options import DEFAULT_MODES, SolverOptions, options_of
-from ..solver import default_method, solve
+from ..solver import METHODS, default_method, solve
 from ..transfer import CONVENTIONS
 from .result import FanResult
 from .tracking import match, predict, tracked_shapes
@@ -270,6 +270,8 @@ def fan(blade: Blade | str, rpm: Sequence[float] | np.ndarray | None = None, axi
         from ..hub import reaching_harmonics
 
         reaching_harmonics(blades, "flatwise", 1)  # the blade-count check
+    if method is not None:
+        check_choice("method", method, tuple(METHODS))
     progress = check_flag("progress", progress, none=True)
     bar = _progress(speeds.size * len(fams), progress, f"fan {blade.name or 'blade'}")
     try:
