@@ -362,6 +362,19 @@ def check_finite(name: str, value: Any) -> float:
     return v
 
 
+#: the largest structural loss factor accepted (EI becomes EI (1 + i g)): far beyond any material (elastomers ~1)
+MAX_LOSS_FACTOR = 100.0
+
+
+def check_loss_factor(value: Any, name: str = "damping") -> float:
+    """A structural loss factor ``0 <= g <= MAX_LOSS_FACTOR`` as a float, or an InputError naming ``name``."""
+    g = check_finite(name, value)
+    if not 0 <= g <= MAX_LOSS_FACTOR:
+        raise InputError(f"{name}: {shown(value)} is not a structural loss factor; give 0 <= g <= {MAX_LOSS_FACTOR:g} "
+                         "(EI becomes EI (1 + i g); metals ~0.001, elastomers ~1)", field=name, value=value)
+    return g
+
+
 def check_positive(name: str, value: Any) -> float:
     """A finite number > 0 as a float, or an InputError naming ``name``."""
     v = check_finite(name, value)

@@ -48,9 +48,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .blade import Blade, resolve
-from .checks import check_choice, check_finite, rad_s_to_cpm, rpm_to_rad_s, speed_of
+from .checks import check_choice, check_loss_factor, rad_s_to_cpm, rpm_to_rad_s, speed_of
 from .eigen_solve import mass_coordinates, rigid_modes
-from .errors import InputError, shown
 from .response import readonly
 from .root import root_damper
 from .tables import Table
@@ -126,17 +125,6 @@ class DampedModes:
 
 
 #: the largest structural loss factor accepted (EI (1 + i g)); beyond it the matrices leave double precision
-MAX_LOSS_FACTOR = 100.0
-
-
-def _check_damping(damping) -> float:
-    g = check_finite("damping", damping)
-    if not 0 <= g <= MAX_LOSS_FACTOR:
-        raise InputError(f"damping: {shown(damping)} is not a structural loss factor; give 0 <= g <= "
-                         f"{MAX_LOSS_FACTOR:g} (metals ~0.001, elastomers ~1)", field="damping", value=damping)
-    return g
-
-
 def _matrices(blade: Blade, rpm: float, axis: str, g: float) -> tuple[np.ndarray, np.ndarray, object]:
     """(K*, c) and the system: complex stiffness and damper per unknown, in the system's scaling.
 
@@ -182,7 +170,7 @@ def damped_modes(blade: Blade | str, rpm: float | None = None, axis: str = "edge
     blade = resolve(blade)
     check_choice("axis", axis, AXES)
     rpm = speed_of(blade, rpm)
-    g = _check_damping(damping)
+    g = check_loss_factor(damping)
     K, c, system = _matrices(blade, rpm, axis, g)
     kept = np.union1d(system.massive, np.flatnonzero(c > 0))
     pencil = (_condensed(K, kept), system.M_scaled[np.ix_(kept, kept)], c[kept])

@@ -44,7 +44,7 @@ from typing import Any
 import numpy as np
 
 from .blade import Blade, resolve
-from .checks import check_choice, check_finite, rpm_to_rad_s, speed_of
+from .checks import as_array, as_complex_array, check_choice, check_loss_factor, rpm_to_rad_s, speed_of
 from .errors import InputError, shown
 from .flt import refuse_flap_lag_only
 from .response_chain import Setup, complex_fields, setup, states
@@ -67,41 +67,31 @@ def _check_load(blade: Blade, load: Any, axis: str) -> np.ndarray:
             else "one force per station")
     if isinstance(load, (str, bytes)):
         raise InputError(f"load: expected {what}, got the text {load!r}", field="load", value=load)
-    try:
-        arr = np.array(load, dtype=complex, copy=True)
+    try:  # the layout first; the numbers then go through the package's one screen, column by column
+        grid = load if isinstance(load, np.ndarray) else np.asarray(load, dtype=object)
     except (TypeError, ValueError):
         raise InputError(f"load: {shown(load)} is not an array of station forces", field="load",
                          value=load) from None
-    if arr.shape != wanted:
+    if grid.shape != wanted:
         hint = ("; for a flatwise or edgewise load alone put it in its column and zeros in the other" if coupled
                 else "; an (n_stations, 2) load of flatwise and edgewise forces needs axis='coupled'"
-                if arr.shape == (n, 2) else "")
-        raise InputError(f"load: has shape {arr.shape}, the blade has {n} stations; give {what}, root first (the "
+                if grid.shape == (n, 2) else "")
+        raise InputError(f"load: has shape {grid.shape}, the blade has {n} stations; give {what}, root first (the "
                          f"blade's force unit){hint}", field="load", value=load)
+    arr = (np.stack([as_complex_array("load", grid[:, k]) for k in range(2)], axis=1) if coupled
+           else as_complex_array("load", grid))
     if not np.all(np.isfinite(arr)):
         raise InputError("load: contains a value that is not a finite number", field="load", value=load)
     return arr
 
 
-def _check_damping(damping: Any) -> float:
-    g = check_finite("damping", damping)
-    if g < 0:
-        raise InputError(f"damping: {shown(damping)} is a negative loss factor; give g >= 0 (EI becomes EI (1 + i g))",
-                         field="damping", value=damping)
-    return g
-
-
 def _frequencies(harmonic: Any, rpm: float, omega: Any) -> np.ndarray:
     """Excitation frequencies (rad/s): ``harmonic`` x Omega, or ``omega`` directly."""
-    if omega is not None:
-        w = np.atleast_1d(np.asarray(omega, dtype=float)) if not isinstance(omega, (str, bytes)) else None
-        name, value = "omega", omega
-    else:
-        arr = np.atleast_1d(np.asarray(harmonic, dtype=float)) if not isinstance(harmonic, (str, bytes, bool)) \
-            else None
-        w = None if arr is None else arr * rpm_to_rad_s(rpm)
-        name, value = "harmonic", harmonic
-    if w is None or w.ndim != 1 or not np.all(np.isfinite(w)) or np.any(w < 0):
+    name, value = ("harmonic", harmonic) if omega is None else ("omega", omega)
+    w = as_array(name, value if np.ndim(value) else [value])  # refuses booleans, text, complex, nested lists
+    if omega is None:
+        w = w * rpm_to_rad_s(rpm)
+    if w.size == 0 or not np.all(np.isfinite(w)) or np.any(w < 0):
         raise InputError(f"{name}: {shown(value)} must be a number >= 0 (or a 1-D array of them)", field=name,
                          value=value)
     if omega is None and rpm == 0 and np.any(w > 0):
@@ -117,7 +107,7 @@ def _solve(blade: Any, rpm: Any, load: Any, harmonic: Any, axis: str, damping: A
     refuse_flap_lag_only(blade, axis, "mykl.respond")
     rpm = speed_of(blade, rpm)
     force = _check_load(blade, load, axis)
-    g = _check_damping(damping)
+    g = check_loss_factor(damping)
     w = _frequencies(harmonic, rpm, omega)
     chain = setup(blade, rpm, axis, g, pitch)
     part = force[chain.first:][::-1]
@@ -310,7 +300,7 @@ def respond(blade: Blade | str, rpm: float | None, load: Sequence[complex] | np.
     st = result[0]
     springs = chain.springs
     return Response(blade=blade, rpm=rpm, axis=axis, harmonic=float(w[0] / om) if om > 0 else math.nan,
-                    omega=float(w[0]), damping=_check_damping(damping), load=readonly(force),
+                    omega=float(w[0]), damping=check_loss_factor(damping), load=readonly(force),
                     **{name: readonly(_quantity(st, name)) for name in _ROWS},
                     spring=springs if len(springs) > 1 else springs[0], damper=chain.damper,
                     first=chain.first, pitch=float(chain.pitch))
