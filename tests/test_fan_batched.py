@@ -144,3 +144,21 @@ def test_a_fan_from_rest_of_a_hinged_blade_with_one_moving_mass():
     assert f.omega[0][0] == 0.0 and f.omega[1][0] == 0.0
     np.testing.assert_allclose(flap[1:], np.sqrt(r / (r - e)), rtol=1e-10)
     np.testing.assert_allclose(lag[1:], np.sqrt(e / (r - e)), rtol=1e-10)
+
+
+def test_a_fan_result_cannot_be_changed():
+    """Its arrays are read-only and its per-family tables are mappings of tuples that cannot be changed."""
+    import pytest
+
+    fan = mykl.fan(mykl.h3(), np.linspace(0.0, 203.0, 3), modes=2, progress=False)
+    with pytest.raises(TypeError):
+        fan.results["flatwise"] = ()
+    with pytest.raises(AttributeError):
+        fan.results["flatwise"].append(None)
+    with pytest.raises(TypeError):
+        fan.fallbacks["flatwise"] = (1.0,)
+    with pytest.raises(TypeError):
+        fan.mac_min["flatwise"] = np.zeros(3)
+    with pytest.raises(ValueError):
+        fan.mac_min["flatwise"][0] = 0.0
+    assert fan.fallbacks == {f: () for f in fan.results} and len(fan.results["flatwise"]) == 3

@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from types import MappingProxyType
 from typing import Any
 
 import numpy as np
@@ -61,12 +62,12 @@ class FanResult:
     index: tuple[int, ...]
     flap_fraction: np.ndarray
     perm: np.ndarray
-    results: dict[str, list[ModalResult]]
-    mac_min: dict[str, np.ndarray]
+    results: Mapping[str, tuple[ModalResult, ...]]
+    mac_min: Mapping[str, np.ndarray]
     operating_rpm: float | None = None
     pitch: float = 0.0
     convention: str = "default"
-    fallbacks: dict[str, tuple[float, ...]] = field(default_factory=dict)
+    fallbacks: Mapping[str, tuple[float, ...]] = field(default_factory=dict)
     blades: int | None = None
 
     def __post_init__(self) -> None:
@@ -76,6 +77,10 @@ class FanResult:
             object.__setattr__(self, name, arr)
         for arr in self.mac_min.values():
             arr.setflags(write=False)
+        # the per-family tables read-only too: mappings that cannot be changed, tuples for the per-speed results
+        object.__setattr__(self, "results", MappingProxyType({k: tuple(v) for k, v in self.results.items()}))
+        object.__setattr__(self, "mac_min", MappingProxyType(dict(self.mac_min)))
+        object.__setattr__(self, "fallbacks", MappingProxyType({k: tuple(v) for k, v in self.fallbacks.items()}))
 
     # ---- units
     @property
