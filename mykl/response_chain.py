@@ -182,7 +182,7 @@ def root_rows(setup: Setup, w: np.ndarray) -> np.ndarray:
             B[block] = root_condition(math.inf)
         else:  # M_s = scale_M M, theta_s = theta
             k_scaled = (k + 1j * w * c) * s[4 * q + 1] / s[4 * q + 2]
-            B[block] = np.stack([root_condition(complex(x)) for x in k_scaled])
+            B[block] = root_condition(k_scaled)
     return B
 
 

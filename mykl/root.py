@@ -155,20 +155,21 @@ def require_plain_root(blade: Any, analysis: str) -> None:
                          "mykl.solve for an outboard lag hinge", field="lag_hinge_offset", value=e)
 
 
-def root_condition(spring: complex) -> np.ndarray:
+def root_condition(spring: complex | np.ndarray) -> np.ndarray:
     """Rows ``B`` of the root condition on the state ``[S, M, theta, Z]``: ``B @ X = 0``.
 
     Two rows: ``Z = 0`` and ``M - K theta = 0``, written as ``(M - K theta) / (1 + |K|)`` so that
     ``K = inf`` is the clamp ``theta = 0`` exactly and ``K = 0`` the hinge ``M = 0``. ``K`` may be
-    complex (the spring and damper ``K + i w C`` of a harmonic analysis).
+    complex (the spring and damper ``K + i w C`` of a harmonic analysis), and an array (one ``K`` per
+    frequency): the rows are then (..., 2, 4).
     """
-    B = np.zeros((2, 4), dtype=complex if np.iscomplexobj(spring) else float)
-    B[0, 3] = 1.0
-    if np.isinf(spring):
-        B[1, 2] = 1.0
-    else:
-        B[1, 1] = 1.0 / (1.0 + abs(spring))
-        B[1, 2] = -spring / (1.0 + abs(spring))
+    k = np.asarray(spring)
+    B = np.zeros(k.shape + (2, 4), dtype=complex if np.iscomplexobj(k) else float)
+    B[..., 0, 3] = 1.0
+    clamp = np.isinf(k)
+    with np.errstate(invalid="ignore"):  # inf / inf where clamped: replaced below
+        B[..., 1, 1] = np.where(clamp, 0.0, 1.0 / (1.0 + np.abs(k)))
+        B[..., 1, 2] = np.where(clamp, 1.0, -k / (1.0 + np.abs(k)))
     return B
 
 
