@@ -383,6 +383,15 @@ class Blade:
                   "lag_inertia": f["mass"] * f["length"] ** 2, "cg_offset": f["length"],
                   "tension_radius": f["length"]}
         sections = {k: None if getattr(self, k) is None else getattr(self, k) * factor[k] for k in SECTION_FIELDS}
+        try:
+            return self._converted(f, units, sections)
+        except InputError as exc:  # a value the blade holds lies outside LIMITS once expressed in the other units
+            raise InputError(f"units: this blade cannot be expressed in {units!r}: converted, {exc} (the accepted "
+                             f"ranges are in each system's own units); keep it in {self.units!r}", field="units",
+                             value=units) from None
+
+    def _converted(self, f: dict[str, float], units: str, sections: dict[str, Any]) -> Blade:
+        """`to_units`' blade: every field times its conversion factor ``f`` (`mykl.units.IPS_TO_SI` or its inverse)."""
         return self.replace(radius=self.radius * f["length"], mass=self.mass * f["mass"],
                             ei_flat=self.ei_flat * f["stiffness"], ei_edge=self.ei_edge * f["stiffness"],
                             units=units,
