@@ -44,7 +44,7 @@ from typing import Any
 import numpy as np
 
 from .blade import Blade, resolve
-from .checks import as_array, as_complex_array, check_choice, check_loss_factor, rpm_to_rad_s, speed_of
+from .checks import as_array, as_complex_array, as_number, check_choice, check_loss_factor, rpm_to_rad_s, speed_of
 from .errors import InputError, shown
 from .flt import refuse_flap_lag_only
 from .response_chain import Setup, complex_fields, setup, states
@@ -88,7 +88,8 @@ def _check_load(blade: Blade, load: Any, axis: str) -> np.ndarray:
 def _frequencies(harmonic: Any, rpm: float, omega: Any) -> np.ndarray:
     """Excitation frequencies (rad/s): ``harmonic`` x Omega, or ``omega`` directly."""
     name, value = ("harmonic", harmonic) if omega is None else ("omega", omega)
-    w = as_array(name, value if np.ndim(value) else [value])  # refuses booleans, text, complex, nested lists
+    # one number, or a flat list of them: booleans, text, complex values and nested lists are refused
+    w = as_array(name, value) if np.ndim(value) else np.array([as_number(name, value)])
     if omega is None:
         w = w * rpm_to_rad_s(rpm)
     if w.size == 0 or not np.all(np.isfinite(w)) or np.any(w < 0):
