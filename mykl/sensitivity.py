@@ -206,6 +206,15 @@ def _segment_energy_and_slope(blade: Blade, rpm: float, axis: str, pitch: float,
     return E0, slope, T0
 
 
+def _through_tension(radius: np.ndarray, Om2: float, slope: np.ndarray) -> np.ndarray:
+    """``d/dm_i`` of ``sum_j T_j s_j`` for every station (stations first, zero at the root): a station mass adds
+    ``Omega^2 r_i`` to the tension of every segment inboard of it (Eq. 24), so the derivative is
+    ``Omega^2 r_i sum_{j <= i} s_j``. ``slope`` (segments, ...) root first, ``s_j = dR/dT_j``."""
+    out = np.zeros((radius.size,) + slope.shape[1:])
+    out[1:] = Om2 * radius[1:].reshape((-1,) + (1,) * (slope.ndim - 1)) * np.cumsum(slope, axis=0)
+    return out
+
+
 def _from_segments(result: ModalResult, system, x: np.ndarray, mass: np.ndarray, field: str,
                    step: float) -> np.ndarray:
     """d omega / d m_i or d omega / d EI_j for every station at once, from the segment energies.
@@ -221,16 +230,14 @@ def _from_segments(result: ModalResult, system, x: np.ndarray, mass: np.ndarray,
     j0 = result.blade.n_stations - analysed.n_stations
     E, slope, T = _segment_energy_and_slope(result.blade, result.rpm, result.axis, result.pitch, system, x, step)
     Om2 = (result.rpm * RPM_TO_RAD_S) ** 2
-    n_st = analysed.n_stations
-    d_w2 = np.zeros((n_st, result.n_modes))
     if field == "mass":
-        # station i loads the segments 0 .. i-1 (root first): cumulative sums of the tension slopes
-        d_w2[1:] = Om2 * analysed.radius[1:, None] * np.cumsum(slope, axis=0)
+        d_w2 = _through_tension(analysed.radius, Om2, slope)  # station i tensions the segments inboard of it
         for k, (st, name) in enumerate(system.dofs):
             if name in ("Z", "X"):
                 d_w2[st] -= (result.omega**2 + (Om2 if name == "X" else 0.0)) * x[k] ** 2
     else:
         ei = np.asarray(getattr(analysed, field), dtype=float)[1:]
+        d_w2 = np.zeros((analysed.n_stations, result.n_modes))
         d_w2[1:] = (E - T[:, None] * slope) / ei[:, None]
     out = np.zeros((result.n_modes, result.blade.n_stations))
     with np.errstate(divide="ignore", invalid="ignore"):

@@ -100,7 +100,9 @@ def torsion_sensitivity(result: ModalResult, name: str) -> np.ndarray:
                          f"the rotor speed and (through the trapeze effect) the masses only, not on {name!r}; use "
                          f"{', '.join(map(repr, TORSION_NAMES))} (axis='coupled' for the bending stiffnesses)",
                          field="name", value=name)
-    from .torsion import propeller_stiffness, trapeze_per_omega2
+    from .sensitivity import _through_tension
+    from .torsion import propeller_stiffness
+    from .transfer import tensions
 
     blade = result.blade
     phi = result.shapes.twist
@@ -110,10 +112,8 @@ def torsion_sensitivity(result: ModalResult, name: str) -> np.ndarray:
         return _per_omega(result, _gj(result, phi, modal_mass))
     if name == "pitch_link_stiffness":
         return _per_omega(result, _pitch_link(result, phi, modal_mass))
-    if name == "mass":  # a station mass tensions every segment inboard of it: dT_j/dm_i = Omega^2 r_i (j <= i)
-        d = np.zeros(phi.shape)
-        Om2 = rpm_to_rad_s(result.rpm) ** 2
-        d[:, 1:] = Om2 * blade.radius[1:] * np.cumsum(_trapeze_slope(blade, phi), axis=1)
+    if name == "mass":  # a station mass tensions every segment inboard of it
+        d = _through_tension(blade.radius, rpm_to_rad_s(result.rpm) ** 2, _trapeze_slope(blade, phi).T).T
         return _per_omega(result, d / modal_mass[:, None])
     if name in INERTIAS:  # I enters the inertia I_flap + I_lag and the propeller moment, both linearly
         from .derivation_torsion import numeric_propeller
@@ -122,10 +122,10 @@ def torsion_sensitivity(result: ModalResult, name: str) -> np.ndarray:
         angle = np.deg2rad(blade.twist + result.pitch)
         dp = numeric_propeller()(rpm_to_rad_s(result.rpm), unit["flap_inertia"], unit["lag_inertia"], angle)
         return _per_omega(result, (dp[None, :] - result.omega[:, None] ** 2) * phi**2 / modal_mass[:, None])
-    # P = Omega^2 p(theta) and T k_A^2 = Omega^2 t: d(omega^2)/d RPM = (sum p phi^2 + sum t dphi^2 / l) / modal mass
+    # P = Omega^2 p(theta) and T = Omega^2 t: d(omega^2)/d RPM = (sum p phi^2 + sum t dR/dT) / modal mass
     # * d(Omega^2)/d RPM
     p = propeller_stiffness(blade, 1.0, result.pitch)
-    t = trapeze_per_omega2(blade) / blade.segment_lengths * np.diff(phi, axis=1) ** 2
+    t = tensions(blade, 1.0)[::-1] * _trapeze_slope(blade, phi)  # the tension per Omega^2, root first
     d_om2 = 2.0 * result.rpm * RPM_TO_RAD_S**2
     return _per_omega(result, (np.sum(p * phi**2, axis=1) + np.sum(t, axis=1)) / modal_mass * d_om2)
 
@@ -208,16 +208,14 @@ def _inertia(result: ModalResult, q: np.ndarray, name: str) -> np.ndarray:
 
 def _mass(result: ModalResult, q: np.ndarray, step: float) -> np.ndarray:
     """d(omega^2 q^T M q)/d m_i: the station's own terms (linear in m) and the tension it adds inboard."""
-    from .sensitivity import _segment_energy_and_slope
+    from .sensitivity import _segment_energy_and_slope, _through_tension
 
     blade = result.blade
     d = _inertia(result, q, "mass")  # dK_p/dm, dM_p/dm (linear in m)
     system, x = _bending(blade, result.rpm, result.pitch, q)
     _, slope, _ = _segment_energy_and_slope(blade, result.rpm, "coupled", result.pitch, system, x, step)
     slope = slope + _trapeze_slope(blade, q[..., 4]).T  # (segments, modes): the tension's work on the twist
-    Om2 = (result.rpm * RPM_TO_RAD_S) ** 2
-    d[:, 1:] += (Om2 * blade.radius[1:, None] * np.cumsum(slope, axis=0)).T
-    return d
+    return d + _through_tension(blade.radius, (result.rpm * RPM_TO_RAD_S) ** 2, slope).T
 
 
 def flt_sensitivity(result: ModalResult, name: str, step: float) -> np.ndarray:

@@ -99,7 +99,7 @@ class ResponsePanel:
             return
         args = dict(reading.args)
         if args["axis"] == "coupled":
-            args["pitch"] = float(getattr(self.result, "pitch", 0.0) or 0.0)  # the solved analysis's pitch
+            args["pitch"] = float(self.result.pitch)  # the solved analysis's pitch
 
         def work() -> None:
             try:
