@@ -362,7 +362,8 @@ def check_finite(name: str, value: Any) -> float:
     return v
 
 
-#: the largest structural loss factor accepted (EI becomes EI (1 + i g)): far beyond any material (elastomers ~1)
+#: the largest structural loss factor accepted (EI becomes EI (1 + i g)): far beyond any material (elastomers ~1);
+#: beyond it the complex stiffness of the damped modes leaves double precision
 MAX_LOSS_FACTOR = 100.0
 
 

@@ -124,7 +124,6 @@ class DampedModes:
                 f"lag damper {self.blade.lag_damper:g}, g = {self.damping:g}; damping ratio {ratios})")
 
 
-#: the largest structural loss factor accepted (EI (1 + i g)); beyond it the matrices leave double precision
 def _matrices(blade: Blade, rpm: float, axis: str, g: float) -> tuple[np.ndarray, np.ndarray, object]:
     """(K*, c) and the system: complex stiffness and damper per unknown, in the system's scaling.
 
