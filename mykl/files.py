@@ -8,7 +8,7 @@ TOML::
     source = "..."; notes = "..."; hinge_offset = 12.63
     [stations]               # any order, tip-to-root or root-to-tip
     radius = [...]
-    mass = [...]             # or weight = [...] (lbf for ips, N for si)
+    mass = [...]             # or weight = [...] (lbf for ips, N for si; then units is required)
     ei_flat = [...]          # or i_flat = [...] with modulus
     ei_edge = [...]          # or i_edge; defaults to the flatwise values
     twist = [...]            # degrees, optional
@@ -207,10 +207,22 @@ def parse(text: str, fmt: str, where: str = "blade data") -> dict[str, Any]:
     return data
 
 
-def _mass(st: dict[str, Any], units: str, where: str) -> Any:
+def _mass(st: dict[str, Any], meta: dict[str, Any], units: str, where: str) -> Any:
+    """The station masses: the ``mass`` column, or the ``weight`` column divided by the gravity of the file's
+    units. Only this conversion turns on the unit system (every other quantity is read as given, in a consistent
+    system), so a file of weights must say its units: read in the wrong ones, an SI weight in N would become a
+    mass 39 times too small in the ips default, and every frequency at rest 6.3 times too high, without notice."""
     if ("mass" in st) == ("weight" in st):
         raise InputError(f"{where}: mass: give exactly one of 'mass' or 'weight' for the stations", field="mass")
-    return as_array("weight", st["weight"]) / GRAVITY[units] if "weight" in st else st["mass"]
+    if "weight" not in st:
+        return st["mass"]
+    weight = as_array("weight", st["weight"])
+    if "units" not in meta:
+        raise InputError(f"{where}: units: a file of station weights must say its units, since the weight-to-mass "
+                         "conversion depends on them: add units = \"ips\" (lbf, g = 386.09 in/s^2) or units = \"si\" "
+                         "(N, g = 9.80665 m/s^2) to the [blade] table (CSV: a '# units = ...' line), or give masses",
+                         field="units")
+    return weight / GRAVITY[units]
 
 
 def _stiffness(st: dict[str, Any], meta: dict[str, Any], axis: str, where: str) -> Any:
@@ -248,7 +260,7 @@ def blade_fields(data: dict[str, Any], where: str = "blade data") -> dict[str, A
     if ei_flat is None:
         raise InputError(f"{where}: ei_flat: the stations need 'ei_flat' (or 'i_flat' with a modulus)",
                          field="ei_flat")
-    return dict(fields, radius=st["radius"], mass=_mass(st, units, where), ei_flat=ei_flat,
+    return dict(fields, radius=st["radius"], mass=_mass(st, meta, units, where), ei_flat=ei_flat,
                 ei_edge=_stiffness(st, meta, "edge", where), twist=st.get("twist"), units=units,
                 root=meta.get("root", "hingeless"))
 

@@ -1,10 +1,13 @@
 """Blade construction, validation messages, files and units."""
 
+import math
+
 import numpy as np
 import pytest
 
 import mykl
 from mykl.blade import Blade, BladeError, load
+from mykl.errors import InputError
 
 
 def _ok(**kw):
@@ -175,6 +178,28 @@ def test_weights_and_units():
     np.testing.assert_allclose(back.ei_flat, b.ei_flat, rtol=1e-14)
     with pytest.raises(BladeError, match="modulus"):
         Blade.from_weights([0, 10], [0, 1], [1, 1], modulus=0.0)
+
+
+def test_a_file_of_weights_must_say_its_units(tmp_path):
+    """Only the weight-to-mass conversion turns on the unit system: read as ips, an SI file of weights
+    would give masses 386.09 / 9.80665 = 39.4 times too small and frequencies at rest sqrt(39.4) = 6.3
+    times too high. Such a file is refused; with its units it reads as the SI blade it describes."""
+    si = Blade.uniform(5.0, 10.0, 1e5, segments=8, units="si")
+    rows = "".join(f"{r!r},{w!r},{e!r}\n" for r, w, e in zip(si.radius.tolist(), (si.mass * 9.80665).tolist(), si.ei_flat.tolist()))
+    bare = tmp_path / "weights.csv"
+    bare.write_text("radius,weight,ei_flat\n" + rows, encoding="utf-8")
+    with pytest.raises(InputError, match="units = ") as err:
+        mykl.load(bare)
+    assert err.value.field == "units"
+    stated = tmp_path / "weights_si.csv"
+    stated.write_text('# units = "si"\nradius,weight,ei_flat\n' + rows, encoding="utf-8")
+    got = mykl.load(stated)
+    assert got.units == "si"
+    np.testing.assert_allclose(got.mass, si.mass, rtol=1e-15)
+    ips = tmp_path / "weights_ips.csv"
+    ips.write_text('# units = "ips"\nradius,weight,ei_flat\n' + rows, encoding="utf-8")
+    ratio = mykl.solve(mykl.load(ips), 0.0, modes=2).omega / mykl.solve(got, 0.0, modes=2).omega
+    np.testing.assert_allclose(ratio, math.sqrt(32.174 * 12 / 9.80665), rtol=1e-12)  # the misreading refused above
 
 
 def test_replace_validates_and_keeps_original():
