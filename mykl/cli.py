@@ -110,7 +110,7 @@ def check_fan_args(args: argparse.Namespace) -> None:
 def _fan(args: argparse.Namespace) -> int:
     """``mykl fan``: sweep, print the Southwell and placement tables, write the plot and CSV."""
     check_fan_args(args)
-    blade = resolve(args.blade)
+    blade = _blade_of(args.blade)
     if args.speeds < 2:
         raise InputError(f"speeds: {args.speeds} speeds cannot make a fan diagram; give --speeds >= 2",
                          field="speeds", value=args.speeds)
@@ -162,9 +162,9 @@ def _add_fan(sub: argparse._SubParsersAction) -> None:
     """``mykl fan``: the fan (Campbell) diagram of `mykl.fan`."""
     f = sub.add_parser("fan", help="fan (Campbell) diagram: frequencies against rotor speed, n/rev crossings",
                        description="Fan diagram of a blade: a bundled one (" + ", ".join(BUNDLED)
-                       + ") or a .toml/.csv file. Prints the Southwell fit and the frequency placement at the "
+                       + "), a .toml/.csv file or a BModes deck (.bmi). Prints the Southwell fit and the frequency placement at the "
                        "operating speed; writes the plot and a CSV of the curves.")
-    f.add_argument("blade", help="bundled blade name or path to a .toml/.csv blade file")
+    f.add_argument("blade", help="bundled blade name, a .toml/.csv blade file or a BModes .bmi deck")
     f.add_argument("--axis", choices=FAN_AXES, default="both", help="mode families (default both)")
     f.add_argument("--modes", type=int, default=DEFAULT_MODES,
                    help=f"modes per family (default {DEFAULT_MODES}, at most {LIMITS['modes'].high:g})")

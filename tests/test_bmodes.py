@@ -213,6 +213,23 @@ def test_cli_analyses_a_deck(capsys):
     assert first == pytest.approx(math.pi / (2 * L) * math.sqrt(gj / ip), rel=2e-3)  # 20 segments, 2nd order
 
 
+def test_cli_fans_a_deck(capsys, tmp_path):
+    """`mykl fan` reads a BModes deck as `mykl analyze` does (axially rigid, said so), up to 1.2 times the deck's
+    rotor speed, and prints and writes the curves of `mykl.fan` on that blade."""
+    from mykl.cli import main
+
+    deck = DATA / "rotating_blade.bmi"
+    blade = Blade.from_bmodes(deck, rigid_axial=True)
+    out_csv = tmp_path / "fan.csv"
+    assert main(["fan", str(deck), "--axis", "flatwise", "--modes", "2", "--speeds", "4", "--no-progress",
+                 "--csv", str(out_csv)]) == 0
+    out = capsys.readouterr().out
+    assert "axial stiffness not modelled" in out
+    expected = mykl.fan(blade, np.linspace(0.0, 1.2 * blade.nominal_rpm, 4), axis="flatwise", modes=2,
+                        progress=False)
+    assert out_csv.read_text(encoding="utf-8") == expected.to_csv()
+
+
 def test_the_v103_layout_reads_as_the_current_one(tmp_path):
     """NREL's CertTest deck Test01 as distributed in the BModes v1.03 layout (the rotor speed labelled ``romg``
     and ``romg_mult``, no ``cm_axial`` line) and its values in the current layout are the same blade, field by
