@@ -162,8 +162,8 @@ def _add_fan(sub: argparse._SubParsersAction) -> None:
     """``mykl fan``: the fan (Campbell) diagram of `mykl.fan`."""
     f = sub.add_parser("fan", help="fan (Campbell) diagram: frequencies against rotor speed, n/rev crossings",
                        description="Fan diagram of a blade: a bundled one (" + ", ".join(BUNDLED)
-                       + "), a .toml/.csv file or a BModes deck (.bmi). Prints the Southwell fit and the frequency placement at the "
-                       "operating speed; writes the plot and a CSV of the curves.")
+                       + "), a .toml/.csv file or a BModes deck (.bmi). Prints the Southwell fit and the frequency "
+                       "placement at the operating speed; writes the plot and a CSV of the curves.")
     f.add_argument("blade", help="bundled blade name, a .toml/.csv blade file or a BModes .bmi deck")
     f.add_argument("--axis", choices=FAN_AXES, default="both", help="mode families (default both)")
     f.add_argument("--modes", type=int, default=DEFAULT_MODES,

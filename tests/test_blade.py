@@ -185,7 +185,8 @@ def test_a_file_of_weights_must_say_its_units(tmp_path):
     would give masses 386.09 / 9.80665 = 39.4 times too small and frequencies at rest sqrt(39.4) = 6.3
     times too high. Such a file is refused; with its units it reads as the SI blade it describes."""
     si = Blade.uniform(5.0, 10.0, 1e5, segments=8, units="si")
-    rows = "".join(f"{r!r},{w!r},{e!r}\n" for r, w, e in zip(si.radius.tolist(), (si.mass * 9.80665).tolist(), si.ei_flat.tolist()))
+    columns = zip(si.radius.tolist(), (si.mass * 9.80665).tolist(), si.ei_flat.tolist())
+    rows = "".join(f"{r!r},{w!r},{e!r}\n" for r, w, e in columns)
     bare = tmp_path / "weights.csv"
     bare.write_text("radius,weight,ei_flat\n" + rows, encoding="utf-8")
     with pytest.raises(InputError, match="units = ") as err:
