@@ -99,7 +99,7 @@ class OffsetExplorer(Explorer):
         ratios = [sdof.uniform_offset_ratio(x) for x in self.offsets]
         a, b = self.axes
         a.clear()
-        a.plot(self.offsets, [sdof.flap_per_rev(x) for x in ratios], label="flap (Eq. 4)")
+        a.plot(self.offsets, [sdof.flap_per_rev(x) for x in ratios], label="flap (Eq. 3)")
         a.plot(self.offsets, [sdof.lag_per_rev(x) for x in ratios], label="lag (Eq. 8)")
         a.plot([e, e], [flap, lag], "ko", label=f"e/R = {e:.3f}")
         decorate(a, "hinge offset e/R (-)", "frequency / rotor speed (per rev)", "uniform rigid blade")
