@@ -43,7 +43,11 @@ Parameters (`NAMES`):
 - ``"hinge_offset"``: d omega / d e, the whole blade moved outboard by ``de`` (rad/s per length), (modes,);
 - ``"rpm"``: d omega / d RPM (rad/s per RPM), (modes,).
 
-A rigid mode (omega = 0) and a repeated root (no unique shape) have no derivative: NaN.
+A rigid mode (omega = 0: a hinged blade at rest, or lagging about a hinge on the axis, `mykl.eigen_solve.rigid_modes`)
+stays rigid whatever the masses, stiffnesses and inertias are, so those derivatives are exactly 0; the rotor
+speed can make it elastic (its frequency then grows like the speed, so ``omega = nu |Omega|`` has no derivative
+at rest), and so can the hinge offset of a rotating blade (``omega`` grows like its square root): those are
+NaN (`RIGIDITY_BREAKERS`). A repeated elastic root (no unique shape) has no derivative: NaN.
 """
 
 from __future__ import annotations
@@ -62,6 +66,8 @@ NAMES = ("mass", "ei", "ei_flat", "ei_edge", "gj", "flap_inertia", "lag_inertia"
          "hinge_offset", "rpm")
 #: the names only the torsion analyses (``axis="torsion"`` and flap-lag-torsion) depend on
 TORSION_ONLY = ("gj", "pitch_link_stiffness")
+#: the parameters that can make a rigid mode elastic: the rotor speed, and the hinge offset of a rotating blade
+RIGIDITY_BREAKERS = ("rpm", "hinge_offset")
 #: relative step of the central differences of the matrices (truncation h^2 ~ 1e-10, rounding ~ 1e-15 / h)
 STEP = 1e-5
 
@@ -131,8 +137,18 @@ def sensitivity(result: ModalResult, name: str, step: float = STEP) -> np.ndarra
         out = _torsion(result, name, step)
     else:
         out = _bending(result, name, step)
-    out = _mask_repeated(result, out)
+    out = _rigid_rows(result, name, _mask_repeated(result, out))
     out.setflags(write=False)
+    return out
+
+
+def _rigid_rows(result: ModalResult, name: str, out: np.ndarray) -> np.ndarray:
+    """The rows of the rigid modes (omega = 0) set to their exact derivative, 0, for every parameter that keeps
+    them rigid (all but `RIGIDITY_BREAKERS`; the hinge offset keeps them rigid at rest), NaN for the others."""
+    rigid = result.omega == 0.0
+    if rigid.any():
+        keeps = name not in RIGIDITY_BREAKERS or (name == "hinge_offset" and result.rpm == 0.0)
+        out[rigid] = 0.0 if keeps else np.nan
     return out
 
 
@@ -162,8 +178,9 @@ def _bending(result: ModalResult, name: str, step: float) -> np.ndarray:
         h = step * max(result.rpm, 1.0)
         out = _rpm_derivative(result, x, mass, h)
     elif name == "hinge_offset":
-        h = step * blade.length
-        out = _derivative(result, x, mass, lambda s: _moved(blade, s * h)) / h
+        d_w2 = offset_difference(blade, step, lambda moved: _residual(moved, result, x)) / mass
+        with np.errstate(divide="ignore", invalid="ignore"):
+            out = np.where(result.omega > 0, d_w2 / (2.0 * result.omega), np.nan)
     else:
         field = {"mass": "mass", "ei_flat": "ei_flat", "ei_edge": "ei_edge"}.get(name)
         if name == "ei":
@@ -280,6 +297,15 @@ def _rpm_derivative(result: ModalResult, x: np.ndarray, mass: np.ndarray, h: flo
     minus = _residual(result.blade, dataclasses.replace(result, rpm=result.rpm - h), x)
     with np.errstate(divide="ignore", invalid="ignore"):
         return np.where(result.omega > 0, (plus - minus) / (2 * h) / mass / (2.0 * result.omega), np.nan)
+
+
+def offset_difference(blade: Blade, step: float, residual) -> np.ndarray:
+    """``d R / d e``: the derivative of ``residual(moved blade)`` as the whole blade moves outboard (`_moved`), by
+    differences with the step ``h = step * blade.length``: central, or, for a root closer to the axis than ``h``
+    (it cannot move to a negative radius), the second-order forward difference ``(-3 R(0) + 4 R(h) - R(2h)) / 2h``."""
+    h = step * blade.length
+    moves, weights = ((0.0, 1.0, 2.0), (-1.5, 2.0, -0.5)) if blade.radius[0] < h else ((1.0, -1.0), (0.5, -0.5))
+    return sum(w * residual(_moved(blade, k * h)) for k, w in zip(moves, weights)) / h
 
 
 def _moved(blade: Blade, de: float) -> Blade:

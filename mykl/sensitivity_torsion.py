@@ -220,7 +220,7 @@ def _mass(result: ModalResult, q: np.ndarray, step: float) -> np.ndarray:
 
 def flt_sensitivity(result: ModalResult, name: str, step: float) -> np.ndarray:
     """d omega / dp of a flap-lag-torsion result (``axis="coupled"`` with torsion properties)."""
-    from .sensitivity import _moved
+    from .sensitivity import offset_difference
 
     if name not in FLT_NAMES:
         raise InputError(f"name: a flap-lag-torsion analysis offers {', '.join(map(repr, FLT_NAMES))}"
@@ -245,9 +245,7 @@ def flt_sensitivity(result: ModalResult, name: str, step: float) -> np.ndarray:
         h = step * result.rpm
         d = (_residual(blade, result, q, result.rpm + h) - _residual(blade, result, q, result.rpm - h)) / (2 * h)
     else:
-        h = step * blade.length
-        d = (_residual(_moved(blade, h), result, q, result.rpm)
-             - _residual(_moved(blade, -h), result, q, result.rpm)) / (2 * h)
+        d = offset_difference(blade, step, lambda moved: _residual(moved, result, q, result.rpm))
     return _per_omega(result, d / (modal_mass[:, None] if d.ndim == 2 else modal_mass))
 
 

@@ -70,6 +70,19 @@ def test_rotor_speed_and_hinge_offset_sensitivities_match_finite_differences(axi
     _close(r.sensitivity("hinge_offset"), d_e)
 
 
+@pytest.mark.parametrize("axis", ["flatwise", "edgewise"])
+def test_the_hinge_offset_of_a_blade_clamped_on_the_axis_is_differenced_outboard_only(axis):
+    """A root on the axis cannot move inboard (a negative radius): the derivative is one-sided there, against
+    the second-order forward difference of mykl.solve, ``(-3 w(0) + 4 w(de) - w(2 de)) / (2 de)``."""
+    blade = mykl.Blade.uniform(100.0, 0.01, 1e6, ei_edge=3e7, segments=10)
+    assert blade.radius[0] == 0.0
+    r = mykl.solve(blade, 300.0, axis, modes=3)
+    de = 1e-4 * blade.length
+    w = [mykl.solve(blade.replace(radius=blade.radius + k * de), 300.0, axis, modes=3, method="transfer").omega
+         for k in (0, 1, 2)]
+    _close(r.sensitivity("hinge_offset"), (-3 * w[0] + 4 * w[1] - w[2]) / (2 * de), 1e-13 * r.omega / de)
+
+
 def test_mass_sensitivity_is_minus_half_omega_times_the_shape_squared_without_rotation():
     """At rest a station mass only adds inertia: d omega/d m_i = -omega Z_i^2 / (2 sum m Z^2)."""
     blade = mykl.h3r()
@@ -79,15 +92,44 @@ def test_mass_sensitivity_is_minus_half_omega_times_the_shape_squared_without_ro
     assert np.allclose(r.sensitivity("mass"), expected, rtol=1e-6, atol=1e-12 * np.abs(expected).max())
 
 
-def test_rigid_and_repeated_modes_have_no_derivative_and_bad_names_are_refused():
+def test_rigid_modes_stay_rigid_under_everything_but_the_speed_and_bad_names_are_refused():
     r = mykl.solve(mykl.h3(), 0.0, "flatwise", modes=2)
-    assert np.isnan(r.sensitivity("mass")[0]).all() and np.isfinite(r.sensitivity("mass")[1, 1:]).all()
+    assert np.all(r.sensitivity("mass")[0] == 0.0) and np.isfinite(r.sensitivity("mass")[1, 1:]).all()
+    assert np.isnan(r.sensitivity("rpm")[0]) and r.sensitivity("hinge_offset")[0] == 0.0
     with pytest.raises(mykl.InputError) as exc:
         r.sensitivity("colour")
     assert exc.value.field == "name"
     with pytest.raises(mykl.InputError) as exc:
         mykl.solve(mykl.h3(), 203.0, "coupled", modes=2).sensitivity("ei")
     assert exc.value.field == "name"
+
+
+@pytest.mark.parametrize("axis,rpm,rigid", [("flatwise", 0.0, 1), ("coupled", 0.0, 2), ("edgewise", 300.0, 1)])
+def test_rigid_mode_derivatives_are_the_finite_differences_of_solve(axis, rpm, rigid):
+    """A hinged blade at rest flaps and lags rigidly, and lags rigidly about a hinge on the axis at any speed:
+    moving a station mass, a stiffness or a section inertia leaves those modes at exactly 0 (central differences
+    of mykl.solve), which is the derivative returned; the rotor speed (and, turning, the hinge offset) makes
+    them elastic at a frequency growing like the speed (like the square root of the offset): NaN."""
+    blade = mykl.Blade.uniform(100.0, 0.01, 1e6, ei_edge=3e7, segments=10, root="hinged", flap_inertia=2e-2,
+                               lag_inertia=0.3).replace(twist=np.linspace(0.0, -10.0, 11))
+    r = mykl.solve(blade, rpm, axis, modes=rigid + 1)
+    assert np.all(r.omega[:rigid] == 0.0) and r.omega[rigid] > 0.0
+    names = ("mass", "ei_flat", "flap_inertia") if axis == "coupled" else ("mass", "ei", "flap_inertia")
+    for name in names:
+        field = {"ei": "ei_flat" if axis == "flatwise" else "ei_edge"}.get(name, name)
+        values = getattr(blade, field)
+        station = 5
+        moved = [mykl.solve(blade.replace(**{field: values + sign * 1e-3 * values[station] * (
+            np.arange(values.size) == station)}), rpm, axis, modes=rigid + 1).omega[:rigid] for sign in (1, -1)]
+        assert np.all(moved[0] == 0.0) and np.all(moved[1] == 0.0)
+        assert np.all(r.sensitivity(name)[:rigid] == 0.0), name
+        assert np.isfinite(r.sensitivity(name)[rigid, 1:]).all(), name
+    assert np.all(np.isnan(r.sensitivity("rpm")[:rigid]))
+    offset = r.sensitivity("hinge_offset")[:rigid]
+    assert np.all(offset == 0.0) if rpm == 0.0 else np.all(np.isnan(offset))
+    if rpm > 0:  # moving the hinge off the axis makes the lag mode elastic: omega grows like sqrt(e)
+        w = [mykl.solve(blade.replace(radius=blade.radius + e), rpm, axis, modes=1).omega[0] for e in (0.01, 0.04)]
+        assert w[1] / w[0] == pytest.approx(2.0, rel=0.01)
 
 
 @pytest.mark.parametrize("axis,pitch", [("flatwise", 0.0), ("edgewise", 0.0), ("coupled", 6.0)])

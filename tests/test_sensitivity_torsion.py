@@ -90,6 +90,18 @@ def test_flap_lag_torsion_sensitivities_match_finite_differences(make, rpm, n):
                1e-13 * r.omega / h)
 
 
+def test_the_hinge_offset_of_a_flap_lag_torsion_blade_on_the_axis_is_differenced_outboard_only():
+    """A root on the axis cannot move inboard: one-sided, against the second-order forward difference of
+    mykl.solve, as for the bending analyses."""
+    blade = _uniform().replace(radius=_uniform().radius - R0)
+    assert blade.radius[0] == 0.0
+    r = mykl.solve(blade, 300.0, "coupled", modes=5)
+    h = H * L
+    w = [mykl.solve(blade.replace(radius=blade.radius + k * h), 300.0, "coupled", modes=5).omega for k in (0, 1, 2)]
+    d = r.sensitivity("hinge_offset")
+    _close(d, (-3 * w[0] + 4 * w[1] - w[2]) / (2 * h), np.max(np.abs(d)), 1e-13 * r.omega / h)
+
+
 @pytest.mark.parametrize("make,rpm,link,pitch", [(_tapered, 0.0, math.inf, 0.0), (_uniform, 300.0, math.inf, 0.0),
                                                  (_tapered, 400.0, 3e4, 8.0)],
                          ids=["tapered-at-rest", "uniform-rotating", "tapered-rotating-pitch-link"])
