@@ -165,6 +165,21 @@ class SolverOptions:
         return max(self.rigid_tol * Om**2, floor)
 
 
+#: The rounding of w^2 near zero of the coupled (8x8) transfer matrices, in units of
+#: ``eps (max EI / min EI) min(EI) / (sum(m) L^3)``: the flatwise and edgewise stiffnesses share one matrix, so
+#: the rounding follows the stiffest of them. Against the assembled eigenproblem, on random hinged, twisted and
+#: pitched blades, the transfer roots near zero are off by at most about half of this
+#: (tests/test_low_speed.py checks it).
+COUPLED_ROUNDING = 8.0
+
+
+def coupled_rounding(blade: Any) -> float:
+    """The rounding (rad^2/s^2) of the coupled transfer matrices' w^2 near zero (`COUPLED_ROUNDING`)."""
+    eps = float(np.finfo(float).eps)
+    stiffest = max(float(np.max(blade.ei_flat[1:], initial=0.0)), float(np.max(blade.ei_edge[1:], initial=0.0)))
+    return COUPLED_ROUNDING * eps * stiffest / (blade.total_mass * max(blade.length, 1e-300) ** 3)
+
+
 #: The defaults used when no ``options`` are given.
 DEFAULT_OPTIONS = SolverOptions()
 

@@ -50,8 +50,9 @@ from .blade import Blade, resolve
 from .checks import RAD_S_TO_RPM, RPM_TO_RAD_S, as_array, as_pair, check_choice, check_modes, check_pitch, speed_of
 from .errors import InputError, shown
 from .flt import needs_torsion, solve_with_torsion
-from .options import DEFAULT_MODES, SolverOptions, options_of
+from .options import DEFAULT_MODES, SolverOptions, coupled_rounding, options_of
 from .results import ModalResult
+from .root import root_spring
 from .roots import Counter, exact_roots, isolate_by_count, refine, thesis_roots, upper_bound
 from .shapes import mode_shapes
 from .transfer import AXES, CONVENTIONS, Chain, build, propagate
@@ -173,6 +174,38 @@ def _rigid_count(counter: Counter, delta: float) -> int:
     return int(J_pos)
 
 
+def _exact_rigid(blade: Blade) -> int:
+    """Exact zero roots of a rotating blade: the lag about a hinge on the axis without a spring (the in-plane
+    rotation of the whole rotor, `mykl.eigen_solve.rigid_modes`), 1 or 0."""
+    lag_hinge = blade.radius[0] if blade.lag_hinge_offset is None else blade.lag_hinge_offset
+    return int(lag_hinge == 0.0 and root_spring(blade, "edgewise") == 0.0)
+
+
+def _check_near_zero(counter: Counter, pb: Problem) -> None:
+    """Refuse a rotating coupled analysis whose lowest roots the transfer matrices cannot resolve.
+
+    The coupled transfer matrices hold both bending stiffnesses, so near zero they resolve w^2 only to
+    `mykl.options.coupled_rounding` of the stiffest. A hinged blade turning so slowly that a near-rigid flap or
+    lag root (w^2 ~ Omega^2) lies below ``1 / ACCURACY`` times that rounding would get that root, and the root
+    count about it, from rounding: it is refused, naming ``rpm``. The exact zero of a lag about a hinge on the
+    axis (`_exact_rigid`) is not such a root.
+    """
+    if pb.axis != "coupled" or pb.Om == 0.0:
+        return
+    from .eigen_solve import ACCURACY
+
+    rounding = coupled_rounding(pb.blade)
+    level = rounding / ACCURACY
+    unresolved = int(counter.eval(np.array([level]))[1][0]) - _exact_rigid(pb.blade)
+    if unresolved > 0:
+        raise InputError(
+            f"rpm: at {pb.rpm:g} RPM the coupled analysis cannot resolve this blade's {unresolved} lowest "
+            f"root{'s' if unresolved > 1 else ''} (the near-rigid flap or lag of a slowly turning hinged blade, "
+            f"w^2 below {level:.3g} rad^2/s^2) to {ACCURACY:g}: near zero its w^2 is known only to about "
+            f"{rounding:.2g} rad^2/s^2, the rounding of the stiffest bending stiffness; give rpm=0 (at rest these "
+            "modes are exact zeros) or a faster speed", field="rpm", value=pb.rpm)
+
+
 def _mode_span(counter: Counter, pb: Problem, n_free: int, delta: float) -> tuple[int, int]:
     """First and last mode number (1-based) to compute."""
     if pb.omega_range is None:
@@ -210,6 +243,7 @@ def _frequencies(chain: Chain, guide: Chain, pb: Problem) -> np.ndarray:
     scale = frequency_scale(pb.blade, pb.Om)
     delta = opts.rigid_threshold(pb.blade, pb.Om)  # rigid modes: roots within +-delta of w^2 = 0 are zero
     counter = Counter(guide)
+    _check_near_zero(counter, pb)
     n_rigid = _rigid_count(counter, delta)
     k_first, k_last = _mode_span(counter, pb, chain.n_free, delta)
     _check_available(chain, k_last)

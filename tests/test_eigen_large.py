@@ -112,20 +112,23 @@ def test_near_rigid_modes_of_a_very_slow_rotor_are_not_certified_wrong(rpm):
     ``w^2 = Omega^2 sum(m r x) / sum(m x^2)`` (flap) and ``Omega^2 r_h sum(m x) / sum(m x^2)`` (lag), x = r - r_h,
     exact up to the elastic correction (of order Omega^2: 7e-10 at 0.1 RPM). The two roots are tiny beside
     the elastic ones, so the dense eigenvectors mix them; the eigen path must then refine them on their accurate
-    residual or hand over (search = "transfer"), never certify the mixture (it did, 6 % off at 2.5e-4 RPM)."""
+    residual or hand over (search = "transfer"), never certify the mixture (it did, 6 % off at 2.5e-4 RPM). The
+    transfer search takes them only where its coupled matrices resolve them (`mykl.options.coupled_rounding`;
+    it returned the flap 7e-6 off at 2.5e-4 RPM): below that the speed is refused, naming rpm."""
     blade = _slow_hinged_twisted_blade()
-    res = mykl.solve(blade, rpm, "coupled", modes=3, method="eigen")
     Om = rpm * np.pi / 30.0
     m, r = blade.mass, blade.radius
     x = r - r[0]
     lag = np.sqrt(Om**2 * r[0] * np.sum(m * x) / np.sum(m * x**2))
     flap = np.sqrt(Om**2 * np.sum(m * r * x) / np.sum(m * x**2))
-    if res.search == "eigen":  # the dense vectors refined on their accurate residual (eigen_solve.RESIDUAL_LIMIT)
-        np.testing.assert_allclose(res.omega[:2], [lag, flap], rtol=1e-8)  # elastic correction 7e-10
-    else:
-        assert res.search == "transfer"  # handed over: the eigen path could not certify the pair
-        # the transfer search's own accuracy at such a slow rotation (7e-6 on the flap at 2.5e-4 RPM)
-        np.testing.assert_allclose(res.omega[:2], [lag, flap], rtol=1e-5)
+    try:
+        res = mykl.solve(blade, rpm, "coupled", modes=3, method="eigen")
+    except mykl.InputError as exc:  # handed over, and the transfer matrices cannot resolve the pair either
+        assert exc.field == "rpm" and "cannot resolve" in str(exc)
+        assert lag**2 < mykl.options.coupled_rounding(blade) / 1e-10
+        return
+    assert res.search in ("eigen", "transfer")  # refined on the accurate residual, or handed over
+    np.testing.assert_allclose(res.omega[:2], [lag, flap], rtol=1e-8)  # elastic correction 7e-10
 
 
 def test_roots_small_beside_the_largest_are_not_one_repeated_root():
