@@ -181,7 +181,7 @@ def _exact_rigid(blade: Blade) -> int:
     return int(lag_hinge == 0.0 and root_spring(blade, "edgewise") == 0.0)
 
 
-def _check_near_zero(counter: Counter, pb: Problem) -> None:
+def _check_near_zero(guide: Chain, pb: Problem) -> None:
     """Refuse a rotating coupled analysis whose lowest roots the transfer matrices cannot resolve.
 
     The coupled transfer matrices hold both bending stiffnesses, so near zero they resolve w^2 only to
@@ -196,7 +196,7 @@ def _check_near_zero(counter: Counter, pb: Problem) -> None:
 
     rounding = coupled_rounding(pb.blade)
     level = rounding / ACCURACY
-    unresolved = int(counter.eval(np.array([level]))[1][0]) - _exact_rigid(pb.blade)
+    unresolved = int(propagate(guide, np.array([level]), count=True).count[0]) - _exact_rigid(pb.blade)
     if unresolved > 0:
         raise InputError(
             f"rpm: at {pb.rpm:g} RPM the coupled analysis cannot resolve this blade's {unresolved} lowest "
@@ -243,7 +243,6 @@ def _frequencies(chain: Chain, guide: Chain, pb: Problem) -> np.ndarray:
     scale = frequency_scale(pb.blade, pb.Om)
     delta = opts.rigid_threshold(pb.blade, pb.Om)  # rigid modes: roots within +-delta of w^2 = 0 are zero
     counter = Counter(guide)
-    _check_near_zero(counter, pb)
     n_rigid = _rigid_count(counter, delta)
     k_first, k_last = _mode_span(counter, pb, chain.n_free, delta)
     _check_available(chain, k_last)
@@ -307,6 +306,7 @@ def _solve_transfer(pb: Problem) -> ModalResult:
     chain = build(pb.blade, pb.rpm, pb.axis, pb.convention, pb.pitch, x_max=pb.options.x_max)
     guide = chain if pb.exact_count else build(pb.blade, pb.rpm, pb.axis, "default", pb.pitch,
                                                x_max=pb.options.x_max)
+    _check_near_zero(guide, pb)
     w2, search = None, "full"
     if pb.near is not None:
         try:

@@ -410,6 +410,9 @@ def test_file_modulus_selects_material(app, tmp_path):
     p = tmp_path / "steel.toml"
     p.write_text("[blade]\nname = 'steel'\nroot = 'hingeless'\nmodulus = 3e7\n[stations]\n"
                  "radius = [0, 10, 20]\nweight = [0, 1, 1]\ni_flat = [1, 1, 1]\n", encoding="utf-8")
+    assert app.load_text(p.read_text(), p.name) is None  # weights, and no units to convert them with
+    assert "units" in app.message("file") and "Traceback" not in app.message("file")
+    p.write_text(p.read_text().replace("root = 'hingeless'", "root = 'hingeless'\nunits = 'ips'"))
     app.load_text(p.read_text(), p.name)
     assert app.material.value == "steel" and app.root.value == "hingeless"
     p.write_text(p.read_text().replace("3e7", "1.1e7"))
