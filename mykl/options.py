@@ -22,7 +22,7 @@ from .checks import RAD_S_TO_RPM, check_finite, check_positive
 from .errors import InputError, shown
 
 #: The number of modes every entry point computes by default (`mykl.solve`, `mykl.fan`,
-#: `mykl.fem.solve`, `mykl.convergence`, the command line).
+#: `mykl.fem.solve`, `mykl.refinement`, the command line).
 DEFAULT_MODES = 5
 
 
