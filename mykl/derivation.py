@@ -252,10 +252,15 @@ def _series_table(ks: tuple[int, ...], ndim: int) -> np.ndarray:
     return table
 
 
+def _argument(e: np.ndarray) -> np.ndarray:
+    """``e`` as a float array, or a complex one if it is complex (a loss factor in ``EI (1 + i g)``)."""
+    return np.asarray(e, dtype=complex if np.iscomplexobj(e) else float)
+
+
 def _phi(e: np.ndarray, k: int, large: Callable[[np.ndarray, np.ndarray], np.ndarray]) -> np.ndarray:
-    """`_series` below e = 1, ``large(e, sqrt e)`` at and above."""
-    e = np.asarray(e, dtype=float)
-    small = e < 1.0
+    """`_series` below ``|e| = 1``, ``large(e, sqrt e)`` at and above (real or complex ``e``)."""
+    e = _argument(e)
+    small = (np.abs(e) if np.iscomplexobj(e) else e) < 1.0
     if small.all():  # the usual case (a segment far from a boundary layer): no masking
         return _series(e, k)
     out = np.empty_like(e)
@@ -274,18 +279,19 @@ def _s3_large(big: np.ndarray, x: np.ndarray) -> np.ndarray:
 
 
 def phi_c2(e: np.ndarray) -> np.ndarray:
-    """``(cosh(sqrt e) - 1)/e`` for ``e >= 0``; Taylor series below e = 1 (exact to rounding)."""
+    """``(cosh(sqrt e) - 1)/e`` for ``e >= 0`` (or complex ``e``, whose series is the same entire function);
+    Taylor series below ``|e| = 1`` (exact to rounding)."""
     return _phi(e, 1, _c2_large)
 
 
 def phi_s3(e: np.ndarray) -> np.ndarray:
-    """``(sinh(sqrt e) - sqrt e)/e^1.5`` for ``e >= 0``; Taylor series below e = 1."""
+    """``(sinh(sqrt e) - sqrt e)/e^1.5`` for ``e >= 0`` (or complex ``e``); Taylor series below ``|e| = 1``."""
     return _phi(e, 2, _s3_large)
 
 
 def phi_pair(e: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``(phi_c2(e), phi_s3(e))``, the same values, the two series summed together (one pass)."""
-    e = np.asarray(e, dtype=float)
+    e = _argument(e)
     top = float(np.abs(e).max()) if e.size else 0.0
     if not top < 1.0:  # a segment near a boundary layer (or a NaN): each function its own way
         return phi_c2(e), phi_s3(e)

@@ -34,6 +34,7 @@ import numpy as np
 
 from .blade import Blade
 from .checks import check_pitch
+from .derivation import phi_pair
 from .errors import InputError
 from .root import root_condition, root_damper, root_spring, root_station
 from .transfer import _LAYOUT, Chain, _apply_point, _as_analysed, build, segment_fields
@@ -43,23 +44,6 @@ DIRECTIONS = {"flatwise": ("flatwise",), "edgewise": ("edgewise",), "coupled": (
 
 
 # ------------------------------------------------------------------ complex fields
-def _entire(e: np.ndarray, first: float, k: int) -> np.ndarray:
-    """``sum_j e^j / (2j + k)!`` (k = 2: C2, k = 3: S3 of `mykl.derivation`) for complex ``e``."""
-    e = np.asarray(e, dtype=complex)
-    out = np.empty_like(e)
-    small = np.abs(e) < 1.0
-    es = e[small]
-    term = np.full_like(es, first)
-    acc = term.copy()
-    for j in range(1, 14):
-        term = term * es / ((2 * j + k - 1) * (2 * j + k))
-        acc = acc + term
-    out[small] = acc
-    x = np.sqrt(e[~small])
-    out[~small] = (np.cosh(x) - 1.0) / e[~small] if k == 2 else (np.sinh(x) - x) / (e[~small] * x)
-    return out
-
-
 def complex_fields(tension: np.ndarray, length: np.ndarray, ei: np.ndarray) -> np.ndarray:
     """Exact field matrices ``exp(A l)`` of tensioned massless segments with a complex ``EI``, (n, 4, 4).
 
@@ -76,8 +60,8 @@ def complex_fields(tension: np.ndarray, length: np.ndarray, ei: np.ndarray) -> n
     Al = A * length[:, None, None]
     Al2 = Al @ Al
     eps = tension * length**2 / ei
-    return (np.eye(4) + Al + Al2 * _entire(eps, 0.5, 2)[:, None, None]
-            + (Al2 @ Al) * _entire(eps, 1.0 / 6.0, 3)[:, None, None])
+    c2, s3 = phi_pair(eps)
+    return np.eye(4) + Al + Al2 * c2[:, None, None] + (Al2 @ Al) * s3[:, None, None]
 
 
 # ------------------------------------------------------------------ setup

@@ -98,6 +98,21 @@ def test_phi_functions_match_mpmath():
         assert d.phi_s3(np.array([e]))[0] == pytest.approx(float(s3), rel=4e-16)
 
 
+def test_phi_functions_of_a_complex_argument_match_mpmath():
+    """A loss factor makes ``EI (1 + i g)`` and so ``e = T l^2 / EI`` complex (`mykl.response_chain`): the same
+    series (below ``|e| = 1``) and closed forms, against 40-digit complex arithmetic."""
+    for e in [1e-20j, 1e-6 * (1 - 0.05j), 0.3 * (1 - 0.02j), 0.99 * (1 - 0.5j), 1.5 - 0.3j, 40.0 * (1 - 0.1j)]:
+        with mpmath.workdps(40):
+            z = mpmath.mpc(e.real, e.imag)
+            x = mpmath.sqrt(z)
+            c2, s3 = (mpmath.cosh(x) - 1) / z, (mpmath.sinh(x) - x) / (z * x)
+        c2_, s3_ = d.phi_pair(np.array([e]))
+        for got, want in ((c2_[0], c2), (s3_[0], s3)):
+            want = complex(want)
+            assert abs(got - want) <= 1e-15 * abs(want), (e, got, want)  # a few ulps of complex arithmetic
+        assert d.phi_c2(np.array([e]))[0] == c2_[0] and d.phi_s3(np.array([e]))[0] == s3_[0]
+
+
 def test_phi_functions_of_an_array_are_those_of_its_entries():
     # a segment set mixing both sides of the series switch (e = 1) is evaluated by masks, one wholly
     # below it without: either way each entry gets its own scalar evaluation's value, bit for bit
