@@ -60,8 +60,16 @@ def test_transfer_matrix_and_lumped_fem_find_the_same_modes(case):
     k = min(4, n_free)
     try:
         tm = mykl.solve(blade, rpm, axis=axis, modes=k).omega
-    except mykl.BladeError as exc:  # statically unstable in-plane: the FE must say so too
-        assert "unstable" in str(exc)
+    except mykl.BladeError as exc:
+        if exc.field == "rpm":  # a near-rigid root below what the coupled analysis resolves: the FE finds it there
+            from mykl.eigen_solve import ACCURACY
+            from mykl.options import coupled_rounding
+
+            assert axis == "coupled" and blade.root == "hinged" and "cannot resolve" in str(exc)
+            f4 = fem.solve(blade, rpm, axis=axis, modes=2, elements_per_segment=4).omega
+            assert f4[f4 > 0].min() ** 2 < 1.01 * coupled_rounding(blade) / ACCURACY
+            return
+        assert "unstable" in str(exc)  # statically unstable in-plane: the FE must say so too
         try:
             fem.solve(blade, rpm, axis=axis, modes=k)
         except mykl.BladeError as exc2:
