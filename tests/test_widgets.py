@@ -230,6 +230,9 @@ def test_one_idiom_for_every_explorer():
         assert isinstance(w.widget, ipywidgets.VBox) and w.show() is w.widget
         assert "application/vnd.jupyter.widget-view+json" in w._repr_mimebundle_()
         assert w.image.value[:4] == b"\x89PNG" and w.text
+        # a redraw takes about half a second: sliders report on release, not on every step of a drag
+        assert all(not c.continuous_update for c in w.controls if hasattr(c, "continuous_update"))
+        assert any(hasattr(c, "continuous_update") for c in w.controls)
         # no Output capture anywhere in the box: what is shown is the image and the text
         stack = [w.widget]
         while stack:

@@ -11,7 +11,9 @@ Every explorer (`mykl.widgets`, the fan and coupled explorers, the Blade Designe
 * displays itself as its ``.widget`` (`_repr_mimebundle_`), so the last expression of a cell,
   ``RPMExplorer(mykl.h3())``, shows it; ``.show()`` returns the box too;
 * recomputes in `update` when a control's value changes (tests set ``control.value``), asking
-  mykl for every number: no physics lives in a widget.
+  mykl for every number: no physics lives in a widget. Sliders and text boxes report their value
+  when released (``continuous_update=False``): a redraw takes about half a second, and a drag
+  would otherwise queue one for every step it passes.
 """
 
 from __future__ import annotations
@@ -85,6 +87,8 @@ class Explorer:
         self.result: Any = None
         self.widget = W.VBox([W.HBox(r) for r in rows] + [self.image, self.text_box])
         for c in self.controls:
+            if hasattr(c, "continuous_update"):
+                c.continuous_update = False  # a redraw takes ~0.5 s: on release, not on every step of a drag
             if hasattr(c, "value"):
                 c.observe(self.update, names="value")
 

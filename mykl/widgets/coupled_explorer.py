@@ -68,12 +68,9 @@ class CoupledExplorer(Explorer):
         self.modes = check_modes(modes)
         rpm = float(self.blade.nominal_rpm or 0.0) if rpm is None else check_rpm(rpm)
         twist, pitch = check_angle("twist", twist), check_angle("pitch", pitch, "pitch")
-        self.twist = W.FloatSlider(value=twist, min=-30.0, max=30.0, step=0.5, description="twist (deg)",
-                                   continuous_update=False)
-        self.pitch = W.FloatSlider(value=pitch, min=-10.0, max=40.0, step=0.5, description="pitch (deg)",
-                                   continuous_update=False)
-        self.rpm = W.FloatSlider(value=rpm, min=0.0, max=max(2.0 * rpm, 100.0), step=1.0, description="RPM",
-                                 continuous_update=False)
+        self.twist = W.FloatSlider(value=twist, min=-30.0, max=30.0, step=0.5, description="twist (deg)")
+        self.pitch = W.FloatSlider(value=pitch, min=-10.0, max=40.0, step=0.5, description="pitch (deg)")
+        self.rpm = W.FloatSlider(value=rpm, min=0.0, max=max(2.0 * rpm, 100.0), step=1.0, description="RPM")
         super().__init__([self.twist, self.pitch, self.rpm], ncols=1, figsize=(8.0, 4.5))
         self.update()
 

@@ -66,12 +66,11 @@ class FanExplorer(Explorer):
         self.margin = check_range("margin", margin, "margin", "a margin in percent")
         self.per_rev = check_count("per_rev", per_rev, what="a number of n/rev lines")
         self.rpm_range = W.FloatRangeSlider(value=(0.0, min(top, 1.2 * op)), min=0.0, max=top, step=top / 200,
-                                            description="RPM range", readout_format=".0f", continuous_update=False)
+                                            description="RPM range", readout_format=".0f")
         self.axis = W.Dropdown(options=list(fan_axes(self.blade)), value=axis, description="axis")
-        self.modes = W.IntSlider(value=modes, min=1, max=max(8, int(modes)), description="modes",
-                                 continuous_update=False)
+        self.modes = W.IntSlider(value=modes, min=1, max=max(8, int(modes)), description="modes")
         self.operating = W.FloatSlider(value=op, min=0.0, max=top, step=top / 200, description="operating",
-                                       readout_format=".0f", continuous_update=False)
+                                       readout_format=".0f")
         self.placement: Any = None
         super().__init__([[self.rpm_range, self.axis], [self.modes, self.operating]], ncols=1, figsize=(8.5, 5.5))
         self.ax = self.axes[0]
