@@ -262,6 +262,7 @@ class FLTResult(StationShapesResult):
     QUANTITIES = ("flap", "lag", "twist")
     NORMALISATION = "unit tip deflection, or unit tip twist for torsion modes"
     TITLE = "flap-lag-torsion modes"
+    PER = ("length", "rad")
 
     @property
     def flap_fraction(self) -> np.ndarray:

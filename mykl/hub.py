@@ -216,7 +216,7 @@ class HubLoads:
             Columns ``p/rev`` (fixed-frame harmonic, per rev) and ``fx`` .. ``mz`` (amplitudes:
             forces in lbf or N, moments in lbf in or N m, as the title says).
         """
-        f, m = label(self.units, "force"), f"{label(self.units, 'force')} {label(self.units, 'length')}"
+        f, m = label(self.units, "force"), label(self.units, "moment")
         keys = ("fx", "fy", "fz", "mx", "my", "mz")
         amp = self.amplitudes()
         rows = [{"p/rev": int(p), **{k: float(amp[k][p]) for k in keys}} for p in self.harmonics]

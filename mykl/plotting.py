@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING, Any
 
 from .checks import check_choice, check_mode_numbers
 from .errors import InputError, shown
-from .units import label
+from .units import label, quantity_label
 
 if TYPE_CHECKING:  # pragma: no cover
     from .results import ModalResult
@@ -29,8 +29,17 @@ def axes_of(ax: Any, figsize: tuple[float, float] | None = None) -> Any:
     return ax
 
 
-_QUANTITIES = {"deflection": "deflection / tip deflection", "slope": "slope per unit tip deflection",
-               "moment": "bending moment per unit tip deflection", "shear": "shear per unit tip deflection"}
+_QUANTITIES = {"deflection": "deflection", "slope": "slope", "moment": "bending moment", "shear": "shear"}
+
+
+def shape_axis_label(name: str, units: str, quantity: str, per: tuple[str, ...] = ("length",)) -> str:
+    """The axis label of a mode-shape quantity with its unit per unit tip deflection ("length") and/or
+    per unit tip twist ("rad"), e.g. ``"slope per unit tip deflection (rad/in)"``."""
+    what = {"length": "tip deflection", "rad": "tip twist"}
+    parts = [f"{quantity_label(units, quantity, p)} per unit {what[p]}" for p in per]
+    if len(parts) == 1:
+        return f"{name} per unit {what[per[0]]} ({quantity_label(units, quantity, per[0])})"
+    return f"{name} ({', '.join(parts)})"
 
 
 def plot_modes(result: ModalResult, ax=None, modes: Sequence[int] | None = None, quantity: str = "deflection"):
@@ -51,7 +60,7 @@ def plot_modes(result: ModalResult, ax=None, modes: Sequence[int] | None = None,
             ax.plot(sh.radius, data[k - 1], marker=".", label=f"mode {k} ({f})")
     ax.axhline(0.0, color="0.6", lw=0.8)
     ax.set_xlabel(f"radius r ({label(result.blade.units, 'length')})")
-    ax.set_ylabel(_QUANTITIES[quantity])
+    ax.set_ylabel(shape_axis_label(_QUANTITIES[quantity], result.blade.units, quantity))
     ax.set_title(f"{result.blade.name or 'blade'}: {result.axis} modes at {result.rpm:g} RPM ({result.convention})")
     ax.legend(fontsize="small")
     ax.grid(True, alpha=0.3)

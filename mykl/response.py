@@ -244,7 +244,7 @@ class Response:
             return (head + f"tip Z {abs(tip[0]):.4g}, X {abs(tip[1]):.4g} {length}; root shear Z "
                     f"{abs(shear[0]):.4g}, X {abs(shear[1]):.4g} {force})")
         return (head + f"tip {abs(self.tip):.4g} {length} at {math.degrees(np.angle(self.tip)):.1f} deg, root shear "
-                f"{abs(self.root_shear):.4g} {force}, root moment {abs(self.root_moment):.4g} {force} {length})")
+                f"{abs(self.root_shear):.4g} {force}, root moment {abs(self.root_moment):.4g} {label(u, 'moment')})")
 
     def plot(self, quantity: str = "deflection", axes=None):
         """Amplitude and phase of ``quantity`` along the span (two matplotlib axes, returned; coupled: one

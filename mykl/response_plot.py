@@ -8,31 +8,22 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .checks import check_choice
-from .units import label
+from .units import label, quantity_label
 
 if TYPE_CHECKING:  # pragma: no cover
     from .response import Response, Sweep
 
-_UNITS = {"deflection": "length", "slope": None, "moment": "moment", "shear": "force"}
+_QUANTITIES = ("deflection", "slope", "moment", "shear")
 #: the two columns of a coupled response's quantities (rotor axes)
 _COUPLED_NAMES = {"deflection": ("flatwise Z", "edgewise X"), "slope": ("flatwise theta_F", "edgewise theta_E"),
                   "moment": ("flatwise M_F", "edgewise M_E"), "shear": ("flatwise S_F", "edgewise S_E")}
-
-
-def _unit(units: str, quantity: str) -> str:
-    kind = _UNITS[quantity]
-    if kind is None:
-        return "rad"
-    if kind == "moment":
-        return f"{label(units, 'force')} {label(units, 'length')}"
-    return label(units, kind)
 
 
 def plot_response(response: Response, quantity: str = "deflection", axes=None):
     """Amplitude (top) and phase (bottom, degrees) of ``quantity`` along the span; returns the two axes."""
     import matplotlib.pyplot as plt
 
-    check_choice("quantity", quantity, tuple(_UNITS))
+    check_choice("quantity", quantity, _QUANTITIES)
     if axes is None:
         _, axes = plt.subplots(2, 1, figsize=(7, 5), sharex=True)
     top, bottom = axes
@@ -46,7 +37,7 @@ def plot_response(response: Response, quantity: str = "deflection", axes=None):
         top.plot(r, np.abs(columns[:, k]), marker=".", label=name)
         big = np.abs(columns[:, k]) > floor
         bottom.plot(r[big], np.degrees(np.angle(columns[big, k])), marker=".", label=name)
-    top.set_ylabel(f"|{quantity}| ({_unit(response.blade.units, quantity)})")
+    top.set_ylabel(f"|{quantity}| ({quantity_label(response.blade.units, quantity)})")
     top.set_title(f"{response.blade.name or 'blade'}: {response.axis} response at "
                   + (f"{response.harmonic:g}/rev, " if not math.isnan(response.harmonic) else "")
                   + f"{response.omega:.4g} rad/s, {response.rpm:g} RPM, g = {response.damping:g}")

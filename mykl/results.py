@@ -15,10 +15,13 @@ import numpy as np
 from .checks import rad_s_to_cpm, rpm_to_rad_s
 from .files import save_text
 from .tables import Table
-from .units import label
+from .units import column_slug, label, quantity_label
 
 if TYPE_CHECKING:  # pragma: no cover
     from .blade import Blade
+
+#: the station quantities of a bending mode shape (`ModeShapes`)
+_SHAPES = ("deflection", "slope", "moment", "shear")
 
 
 def _freeze(obj: Any, name: str) -> None:
@@ -37,8 +40,9 @@ class ModeShapes:
     ``deflection``, ``slope``, ``moment``, ``shear`` have shape (modes, stations) for an
     uncoupled analysis and (modes, stations, 2) for the coupled one, the last axis being
     (flatwise Z, edgewise X); a coupled mode is scaled so that its larger tip component is 1.
-    Per unit tip deflection: deflection is dimensionless, slope in 1/length, moment in
-    force*length/length = force, shear in force/length (in the blade's units).
+    Per unit tip deflection: deflection is dimensionless, slope in rad/length, moment in
+    force*length/length, shear in force/length, in the blade's unit system ``units``
+    (``mykl.units.quantity_label(units, name, "length")`` gives each label, e.g. "rad/in").
     """
 
     radius: np.ndarray
@@ -173,8 +177,9 @@ class ModalResult:
             "per_rev": [None if math.isnan(v) else v for v in self.per_rev.tolist()],
             "shapes": {"radius": sh.radius.tolist(), "radius_unit": label(self.blade.units, "length"),
                        "normalisation": "unit tip deflection",
+                       "units": {q: quantity_label(self.blade.units, q, "length") for q in _SHAPES},
                        "components": ["flatwise", "edgewise"] if sh.coupled else [self.axis],
-                       **{q: getattr(sh, q).tolist() for q in ("deflection", "slope", "moment", "shear")}},
+                       **{q: getattr(sh, q).tolist() for q in _SHAPES}},
         }
 
     def to_json(self, path: str | Path | None = None) -> str:
@@ -184,13 +189,19 @@ class ModalResult:
         return text
 
     def to_csv(self, path: str | Path | None = None) -> str:
-        """Mode shapes as a long table: mode, frequency (cpm), radius, deflection, slope, moment, shear."""
+        """Mode shapes as a long table: mode, frequency (cpm), radius, deflection, slope, moment, shear.
+
+        Each column name ends with its unit: ``radius_in``, and the shape quantities per unit tip
+        deflection (``slope_rad_per_in``, ``moment_lbf_in_per_in``, ...; ``_m``, ``_per_m`` for SI);
+        a coupled analysis has a flatwise and an edgewise column of each (``slope_flat_rad_per_in``).
+        """
         out = io.StringIO()
         w = csv.writer(out, lineterminator="\n")
-        unit = label(self.blade.units, "length")
+        u = self.blade.units
         comps = ["_flat", "_edge"] if self.shapes.coupled else [""]
-        qs = ("deflection", "slope", "moment", "shear")
-        w.writerow(["mode", "cpm", f"radius_{unit}"] + [q + c for q in qs for c in comps])
+        qs = _SHAPES
+        w.writerow(["mode", "cpm", f"radius_{column_slug(label(u, 'length'))}"]
+                   + [f"{q}{c}_{column_slug(quantity_label(u, q, 'length'))}" for q in qs for c in comps])
         sh = self.shapes
         for k in range(self.n_modes):
             for i, r in enumerate(sh.radius):

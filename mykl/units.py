@@ -30,11 +30,16 @@ GRAVITY = {"ips": 32.174 * 12.0, "si": 9.80665}
 LABELS = {
     "ips": {"length": "in", "mass": "lbf s^2/in", "stiffness": "lbf in^2", "force": "lbf",
             "weight": "lbf", "modulus": "psi", "inertia": "in^4", "mass_per_length": "lbf s^2/in^2",
-            "spring": "lbf in/rad", "damper": "lbf in s/rad", "force_per_length": "lbf/in"},
+            "spring": "lbf in/rad", "damper": "lbf in s/rad", "force_per_length": "lbf/in", "moment": "lbf in"},
     "si": {"length": "m", "mass": "kg", "stiffness": "N m^2", "force": "N",
            "weight": "N", "modulus": "Pa", "inertia": "m^4", "mass_per_length": "kg/m",
-           "spring": "N m/rad", "damper": "N m s/rad", "force_per_length": "N/m"},
+           "spring": "N m/rad", "damper": "N m s/rad", "force_per_length": "N/m", "moment": "N m"},
 }
+
+#: the unit of each station quantity of a mode shape or a forced response: a key of `LABELS`, or
+#: "rad" for an angle
+STATION_QUANTITIES = {"deflection": "length", "flap": "length", "lag": "length", "slope": "rad", "twist": "rad",
+                      "moment": "moment", "torque": "moment", "shear": "force"}
 
 INCH = 0.0254  # m, exact
 POUND_FORCE = 4.4482216152605  # N, exact (lbm * standard gravity)
@@ -51,6 +56,7 @@ IPS_TO_SI = {
     "modulus": POUND_FORCE / INCH**2,  # psi -> Pa
     "mass_per_length": POUND_FORCE / INCH / INCH,  # (lbf s^2/in) per in -> kg/m
     "force_per_length": POUND_FORCE / INCH,  # a distributed load, lbf/in -> N/m
+    "moment": POUND_FORCE * INCH,  # lbf in -> N m
     # a weight converts so that its mass W/g is kept: g differs by 1.5e-6 between the systems (see above)
     "weight": POUND_FORCE / INCH * GRAVITY["si"] / GRAVITY["ips"],
 }
@@ -67,6 +73,37 @@ def check_units(units: str) -> str:
 def label(units: str, quantity: str) -> str:
     """The unit label of ``quantity`` ('length', 'mass', 'force', ...) in ``units``."""
     return LABELS[check_units(units)][quantity]
+
+
+def quantity_label(units: str, quantity: str, per: str | None = None) -> str:
+    """The unit of a station quantity (a key of `STATION_QUANTITIES`) in ``units``.
+
+    Parameters
+    ----------
+    units : str
+        "ips" or "si".
+    quantity : str
+        "deflection", "flap", "lag", "slope", "twist", "moment", "torque" or "shear".
+    per : {None, "length", "rad"}
+        A mode shape's normalisation: per unit tip deflection ("length": ``"rad/in"`` for a slope)
+        or per unit tip twist ("rad": ``"lbf in/rad"`` for a torque); None: the quantity's own unit
+        (a forced response's).
+
+    Returns
+    -------
+    str
+        The unit label, e.g. ``"lbf in/in"`` (a bending moment per unit tip deflection, ips).
+    """
+    kind = STATION_QUANTITIES[quantity]
+    unit = "rad" if kind == "rad" else label(units, kind)
+    if per is None:
+        return unit
+    return f"{unit}/{'rad' if per == 'rad' else label(units, per)}"
+
+
+def column_slug(unit: str) -> str:
+    """A unit label as a CSV column suffix: ``"lbf in/rad"`` -> ``"lbf_in_per_rad"``."""
+    return unit.replace("/", " per ").replace("^", "").replace(" ", "_")
 
 
 def mass_of_weight(weight: float, units: str) -> float:

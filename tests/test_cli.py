@@ -27,7 +27,7 @@ def test_analyze_h3_thesis_prints_table_and_writes_files(tmp_path, capsys):
     data = json.loads(js.read_text())
     assert data["cpm"][0] == pytest.approx(212.94221, rel=1e-6)
     assert data["centrifugal_force_unit"] == "lbf" and len(data["shapes"]["deflection"]) == 5
-    assert cs.read_text().splitlines()[0].startswith("mode,cpm,radius_in,deflection")
+    assert cs.read_text().splitlines()[0].startswith("mode,cpm,radius_in,deflection_in_per_in,slope_rad_per_in")
 
 
 def test_analyze_a_blade_file(tmp_path, capsys):

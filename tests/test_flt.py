@@ -107,7 +107,7 @@ def test_hinged_blade_rigid_modes_and_shapes():
     assert not spun.shapes.flap.flags.writeable and spun.shapes.energy.shape == (4, 3)
     assert np.allclose(spun.shapes.energy.sum(axis=1), 1.0)
     assert "torsion" in spun.character or "flap" in spun.character
-    assert spun.to_csv().startswith("mode,cpm,radius,flap,lag,twist")
+    assert spun.to_csv().startswith("mode,cpm,radius_in,flap_in,lag_in,twist_rad,normalised_to")
 
 
 def test_bad_coupled_inputs():

@@ -156,7 +156,7 @@ def _rows(res: Response) -> list[tuple[str, str, float, str]]:
     u = res.blade.units
     length, force = label(u, "length"), label(u, "force")
     parts = [("tip deflection", "tip", res.tip, length), ("root shear", "shear", res.root_shear, force),
-             ("root moment", "moment", res.root_moment, f"{force} {length}")]
+             ("root moment", "moment", res.root_moment, label(u, "moment"))]
     if res.axis != "coupled":
         tip = complex(res.tip)
         return [("tip deflection", "mykl-response-tip", abs(tip), length),
