@@ -292,8 +292,7 @@ class GroundResonance:
         bottom.set_ylabel("Re s (1/s): > 0 grows")
         bottom.set_xlabel("rotor speed (RPM)")
         top.set_title(f"Coleman ground resonance, {self.model.blades} blades, lag damper "
-                      f"{self.model.lag_damper:.4g} {label(self.model.units, 'force')} "
-                      f"{label(self.model.units, 'length')} s (red: unstable)")
+                      f"{self.model.lag_damper:.4g} {label(self.model.units, 'damper')} (red: unstable)")
         top.legend(fontsize="small")
         for ax in axes:
             ax.grid(True, alpha=0.3)

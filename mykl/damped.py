@@ -53,6 +53,7 @@ from .eigen_solve import mass_coordinates, rigid_modes
 from .response import readonly
 from .root import root_damper
 from .tables import Table
+from .units import label
 
 AXES = ("flatwise", "edgewise", "coupled")
 
@@ -97,6 +98,11 @@ class DampedModes:
         om = rpm_to_rad_s(self.rpm)
         return self.frequency / om if om > 0 else np.full(self.roots.shape, math.nan)
 
+    @property
+    def _damper(self) -> str:
+        """The blade's lag damper with its unit, as printed."""
+        return f"{self.blade.lag_damper:g} {label(self.blade.units, 'damper')}"
+
     def table(self) -> Table:
         """The damped modes as a `mykl.tables.Table` (``print`` it for text).
 
@@ -111,7 +117,7 @@ class DampedModes:
                 for k, s in enumerate(self.roots)]
         return Table(("mode", "abs_s", "cpm", "per_rev", "damping_ratio"), rows,
                      title=f"{self.blade.name or 'blade'}: damped {self.axis} modes at {self.rpm:g} RPM, loss factor "
-                           f"{self.damping:g}, lag damper {self.blade.lag_damper:g}",
+                           f"{self.damping:g}, lag damper {self._damper}",
                      formats={"abs_s": ".5f", "cpm": ".3f", "per_rev": ".4f", "damping_ratio": ".5f"},
                      headers={"abs_s": "|s| (rad/s)", "per_rev": "per rev", "damping_ratio": "damping ratio"},
                      widths={"mode": 4, "abs_s": 12, "cpm": 10, "per_rev": 8, "damping_ratio": 13}, missing="nan")
@@ -121,7 +127,7 @@ class DampedModes:
         ratios = ", ".join(f"{z:.3g}" for z in self.damping_ratio[:3]) + (", ..." if n > 3 else "")
         rigid = f" (and {self.rigid} rigid)" if self.rigid else ""
         return (f"DampedModes({self.blade.name or 'blade'}, {self.axis}, {self.rpm:g} RPM, {n} modes{rigid}, "
-                f"lag damper {self.blade.lag_damper:g}, g = {self.damping:g}; damping ratio {ratios})")
+                f"lag damper {self._damper}, g = {self.damping:g}; damping ratio {ratios})")
 
 
 def _matrices(blade: Blade, rpm: float, axis: str, g: float) -> tuple[np.ndarray, np.ndarray, object]:

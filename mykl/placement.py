@@ -108,14 +108,16 @@ class PlacementResult:
         return omega / (self.rpm * RPM_TO_RAD_S)
 
     def __repr__(self) -> str:
-        where = ", ".join(f"{m:.4g} at r = {r:g}" for m, r in zip(self.added_mass, self.blade.radius) if m > 0)
+        length = label(self.blade.units, "length")
+        where = ", ".join(f"{m:.4g} at r = {r:g} {length}" for m, r in zip(self.added_mass, self.blade.radius)
+                          if m > 0)
         if self.rpm > 0:
             b, a, num, unit = self.per_rev_before, self.per_rev_after, "{:.3f}", "/rev"
         else:
             b, a, num, unit = self.omega_before, self.omega_after, "{:.4g}", " rad/s"
         modes = "; ".join(f"mode {t.mode}: {num.format(b[t.mode - 1])} -> {num.format(a[t.mode - 1])}{unit}"
                           for t in self.targets)
-        stiff = "".join(f"; {'/'.join(g.fields)} x {s:.4g} ({_where(g)})"
+        stiff = "".join(f"; {'/'.join(g.fields)} x {s:.4g} ({_where(g, length)})"
                         for g, s in zip(self.regions, self.stiffness_factors))
         return (f"PlacementResult({self.axis}, {self.rpm:g} RPM, added mass {self.total_added_mass:.4g} "
                 f"{label(self.blade.units, 'mass')} "
@@ -142,12 +144,12 @@ class PlacementResult:
         return ax
 
 
-def _where(region: Region | PitchLink) -> str:
+def _where(region: Region | PitchLink, length: str) -> str:
     if isinstance(region, PitchLink):
         return "root"
     if region.stations is not None:
         return f"stations {region.stations[0]}-{region.stations[1]}"
-    return f"r {region.radius[0]:g}-{region.radius[1]:g}"
+    return f"r {region.radius[0]:g}-{region.radius[1]:g} {length}"
 
 
 def _targets(targets) -> tuple[Target, ...]:

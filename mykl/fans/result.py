@@ -418,7 +418,8 @@ class FanResult:
         rng = f"{self.rpm[sel][0]:g}..{self.rpm[sel][-1]:g} RPM"
         return Table(("mode", "K", "omega0", "omega0_cpm", "r2", "max_rel_residual"), rows,
                      title=f"{self.blade.name or 'blade'}: Southwell fit omega^2 = omega0^2 + K Omega^2 over {rng}",
-                     formats={"K": ".5f", "omega0": ".6g", "omega0_cpm": ".6g", "r2": ".8f", "max_rel_residual": ".2e"})
+                     formats={"K": ".5f", "omega0": ".6g", "omega0_cpm": ".6g", "r2": ".8f", "max_rel_residual": ".2e"},
+                     headers={"omega0": "omega0 (rad/s)", "omega0_cpm": "omega0 (cpm)"})
 
     def plot(self, ax=None, per_rev: int | Iterable[int] = 8, unit: str = "cpm", crossings: Table | None = None):
         """Fan diagram (matplotlib). See `mykl.fans.plot.plot_fan`.

@@ -13,6 +13,7 @@ from ..errors import InputError
 from ..flt import refuse_flap_lag_only
 from ..options import DEFAULT_MODES, SolverOptions, options_of
 from ..results import ModalResult
+from ..units import label
 from .model import FEModel
 from .recovery import mode_shapes
 
@@ -99,7 +100,7 @@ def _check_conditioning(model: FEModel) -> None:
     if c <= opts.fem_condition_warn:
         return
     h = np.diff(model.blade.radius)
-    where = (f"segment lengths {h.min():.3g} to {h.max():.3g} {'in' if model.blade.units == 'ips' else 'm'}, "
+    where = (f"segment lengths {h.min():.3g} to {h.max():.3g} {label(model.blade.units, 'length')}, "
              f"element stiffness ratio {c / np.finfo(float).eps:.3g}")
     if c > opts.fem_condition_max:
         raise InputError(f"radius: the finite-element model is ill-conditioned ({where}): the assembly keeps "

@@ -21,6 +21,7 @@ from ..options import DEFAULT_MODES
 from ..response import respond
 from ..response import sweep as response_sweep
 from ..solver import solve
+from ..units import convert, label
 from .base import Explorer, decorate
 
 LOADS = ("uniform", "linear (zero at the root)", "tip force")
@@ -83,13 +84,14 @@ class ResponseExplorer(Explorer):
             a.axvline(p, color="C1", ls=":", lw=1, label="natural frequencies" if k == 0 else None)
         a.axvline(float(self.harmonic.value), color="k", lw=1, label="this n/rev")
         where = f", pitch {extra['pitch']:g} deg" if coupled else ""
-        decorate(a, "excitation (per rev)", "tip amplitude (in)" if self.blade.units == "ips" else "tip amplitude (m)",
+        decorate(a, "excitation (per rev)", f"tip amplitude ({label(self.blade.units, 'length')})",
                  f"{axis} tip response, g = {g:.3g}{where}", legend="x-small")
         b.clear()
         span = np.abs(self.result.deflection).reshape(self.blade.n_stations, -1)
         for k, name in enumerate(("flap Z", "lag X") if coupled else ("deflection",)):
             b.plot(self.blade.radius, span[:, k], marker=".", label=name)
-        decorate(b, "radius", "|deflection|", f"response at {float(self.harmonic.value):g}/rev",
+        length = label(self.blade.units, "length")
+        decorate(b, f"radius ({length})", f"|deflection| ({length})", f"response at {float(self.harmonic.value):g}/rev",
                  legend="x-small" if coupled else None)
         self._show(repr(self.result))
 
@@ -102,10 +104,12 @@ class HubLoadsExplorer(Explorer):
     loads of ``blades`` blades (`mykl.hub_loads`). ``result`` is the `mykl.hub.HubLoads`.
     """
 
-    def __init__(self, blade: Blade | str, rpm: float | None = None, chord: float = 18.25, top: int = 11):
+    def __init__(self, blade: Blade | str, rpm: float | None = None, chord: float | None = None, top: int = 11):
         self.blade = resolve(blade)
         self.rpm = float(self.blade.nominal_rpm if rpm is None else rpm)
-        self.chord, self.top = chord, int(top)
+        # default: the H-3's 18.25 in chord, in the blade's unit system
+        self.chord = convert(18.25, "length", "ips", self.blade.units) if chord is None else chord
+        self.top = int(top)
         self.blades = W.IntSlider(value=5, min=2, max=7, description="blades")
         self.mu = W.FloatSlider(value=0.25, min=0.0, max=0.4, step=0.01, description="mu")
         self.theta1s = W.FloatSlider(value=-4.0, min=-8.0, max=0.0, step=0.5, description="theta_1s")
@@ -125,12 +129,14 @@ class HubLoadsExplorer(Explorer):
         a.clear()
         a.bar(np.arange(self.top + 1), np.abs(self.root_loads.vertical))
         a.set_yscale("log")
-        decorate(a, "rotating harmonic (per rev)", "|root vertical shear|", "one blade, rotating frame", legend=None)
+        force = label(self.blade.units, "force")
+        decorate(a, "rotating harmonic (per rev)", f"|root vertical shear| ({force})", "one blade, rotating frame",
+                 legend=None)
         b.clear()
         fz = np.abs(self.result.fz)
         b.bar(np.arange(fz.size), np.where(fz > 0, fz, np.nan), label="|Fz|")
         b.set_yscale("log")
-        decorate(b, "fixed-frame harmonic (per rev)", "|hub vertical force|",
+        decorate(b, "fixed-frame harmonic (per rev)", f"|hub vertical force| ({force})",
                  f"hub of {int(self.blades.value)} blades", legend=None)
         self._show(str(self.result.table()))
 
@@ -142,11 +148,13 @@ class GroundResonanceExplorer(Explorer):
     critical). The lag frequencies come from `mykl.solve` once (they do not depend on the controls).
     """
 
-    def __init__(self, blade: Blade | str, rpm: np.ndarray, blades: int = 5, hub_mass: float = 60.0,
+    def __init__(self, blade: Blade | str, rpm: np.ndarray, blades: int = 5, hub_mass: float | None = None,
                  hub_frequency: float = 7.0, max_damper: float = 1e6):
         self.blade = resolve(blade)
         self.speeds = np.asarray(rpm, dtype=float)
-        self.nb, self.hub_mass = int(blades), float(hub_mass)
+        # default hub mass: 60 lbf s^2/in (notebook 16's airframe), in the blade's unit system
+        self.nb = int(blades)
+        self.hub_mass = convert(60.0, "mass", "ips", self.blade.units) if hub_mass is None else float(hub_mass)
         self.w_lag = lag_frequencies(self.blade, self.speeds)
         self.lag_damper = W.FloatSlider(value=0.0, min=0.0, max=max_damper, step=max_damper / 100,
                                         description="lag damper")
