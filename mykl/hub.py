@@ -214,7 +214,7 @@ class HubLoads:
         -------
         Table
             Columns ``p/rev`` (fixed-frame harmonic, per rev) and ``fx`` .. ``mz`` (amplitudes:
-            forces in lbf or N, moments in lbf in or N m, as the title says).
+            forces in lbf or N, moments in lbf in or N m, as the title and each printed header say).
         """
         f, m = label(self.units, "force"), label(self.units, "moment")
         keys = ("fx", "fy", "fz", "mx", "my", "mz")
@@ -222,7 +222,8 @@ class HubLoads:
         rows = [{"p/rev": int(p), **{k: float(amp[k][p]) for k in keys}} for p in self.harmonics]
         return Table(("p/rev", *keys), rows,
                      title=f"hub loads of a {self.blades}-bladed rotor (amplitudes; forces {f}, moments {m})",
-                     formats=dict.fromkeys(keys, ".5g"), headers={k: f"|{k.capitalize()}|" for k in keys},
+                     formats=dict.fromkeys(keys, ".5g"),
+                     headers={k: f"|{k.capitalize()}| ({f if k[0] == 'f' else m})" for k in keys},
                      widths=dict.fromkeys(keys, 11))
 
     def __repr__(self) -> str:

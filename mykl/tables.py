@@ -106,9 +106,13 @@ class Table:
     __repr__ = __str__
 
     def to_markdown(self) -> str:
-        """GitHub-flavoured Markdown table (for a report)."""
-        lines = ["| " + " | ".join(self.columns) + " |", "|" + "---|" * len(self.columns)]
-        lines += ["| " + " | ".join(row) + " |" for row in self._cells()]
+        """GitHub-flavoured Markdown table (for a report), headed as the text is (`headers`, with their units)."""
+        def cell(text: str) -> str:
+            return text.replace("|", "\\|")  # a literal bar (|s|, |Fx|) must not end the cell
+
+        heads = [cell(self.headers.get(c, c)) for c in self.columns]
+        lines = ["| " + " | ".join(heads) + " |", "|" + "---|" * len(self.columns)]
+        lines += ["| " + " | ".join(cell(v) for v in row) + " |" for row in self._cells()]
         return "\n".join(([f"**{self.title}**", ""] if self.title else []) + lines + list(self.notes))
 
     def to_csv(self, path: str | Path | None = None) -> str:

@@ -209,3 +209,16 @@ def test_explorers_label_axes_and_take_defaults_in_the_blades_units(blades):
         hub[u] = np.abs(h.result.fz)
     # the default chord (the H-3's 18.25 in) is the same chord in both systems: the same loads, converted
     np.testing.assert_allclose(hub["si"], hub["ips"] * POUND_FORCE, rtol=1e-6, atol=1e-9 * hub["si"].max())
+
+
+def test_printed_and_markdown_headers_carry_the_units(blades):
+    si = blades["si"]
+    load = airloads.uniform(si, 1.0)
+    hub = mykl.hub_loads(mykl.RootLoads.from_responses([mykl.respond(si, 203, load, harmonic=0)]), 4).table()
+    head = str(hub).splitlines()[1]
+    assert all(f"|{k}| (N)" in head for k in ("Fx", "Fy", "Fz"))
+    assert all(f"|{k}| (N m)" in head for k in ("Mx", "My", "Mz"))
+    assert "| \\|Mz\\| (N m) |" in hub.to_markdown()  # a literal bar is escaped, not a new cell
+    damped = mykl.damped_modes(si, 203, "edgewise").table().to_markdown().splitlines()
+    header = damped[2]
+    assert header.startswith("| mode | \\|s\\| (rad/s) | cpm | per rev |") and header.count(" | ") == 4
