@@ -110,7 +110,8 @@ class DampedModes:
         -------
         Table
             Columns ``mode``, ``abs_s`` (``|s|``, rad/s), ``cpm`` (``|s|`` in cycles per minute),
-            ``per_rev`` (``|s| / Omega``) and ``damping_ratio`` (``-Re s / |s|``, dimensionless).
+            ``per_rev`` (``|s| / Omega``) and ``damping_ratio`` (``-Re s / |s|``, dimensionless); in the
+            CSV, ``abs_s_rad_per_s``.
         """
         rows = [{"mode": k + 1, "abs_s": float(abs(s)), "cpm": float(rad_s_to_cpm(abs(s))),
                  "per_rev": float(self.per_rev[k]), "damping_ratio": float(self.damping_ratio[k])}
@@ -119,7 +120,8 @@ class DampedModes:
                      title=f"{self.blade.name or 'blade'}: damped {self.axis} modes at {self.rpm:g} RPM, loss factor "
                            f"{self.damping:g}, lag damper {self._damper}",
                      formats={"abs_s": ".5f", "cpm": ".3f", "per_rev": ".4f", "damping_ratio": ".5f"},
-                     headers={"abs_s": "|s| (rad/s)", "per_rev": "per rev", "damping_ratio": "damping ratio"},
+                     headers={"abs_s": "|s|", "per_rev": "per rev", "damping_ratio": "damping ratio"},
+                     units={"abs_s": "rad/s"},
                      widths={"mode": 4, "abs_s": 12, "cpm": 10, "per_rev": 8, "damping_ratio": 13}, missing="nan")
 
     def __repr__(self) -> str:

@@ -214,7 +214,8 @@ class HubLoads:
         -------
         Table
             Columns ``p/rev`` (fixed-frame harmonic, per rev) and ``fx`` .. ``mz`` (amplitudes:
-            forces in lbf or N, moments in lbf in or N m, as the title and each printed header say).
+            forces in lbf or N, moments in lbf in or N m, as the title and each header say; the CSV
+            columns are ``fx_lbf`` .. ``mz_lbf_in``, or ``fx_N`` .. ``mz_N_m``).
         """
         f, m = label(self.units, "force"), label(self.units, "moment")
         keys = ("fx", "fy", "fz", "mx", "my", "mz")
@@ -223,7 +224,8 @@ class HubLoads:
         return Table(("p/rev", *keys), rows,
                      title=f"hub loads of a {self.blades}-bladed rotor (amplitudes; forces {f}, moments {m})",
                      formats=dict.fromkeys(keys, ".5g"),
-                     headers={k: f"|{k.capitalize()}| ({f if k[0] == 'f' else m})" for k in keys},
+                     headers={k: f"|{k.capitalize()}|" for k in keys},
+                     units={k: f if k[0] == "f" else m for k in keys},
                      widths=dict.fromkeys(keys, 11))
 
     def __repr__(self) -> str:

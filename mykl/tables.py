@@ -19,6 +19,7 @@ import numpy as np
 from .checks import did_you_mean
 from .errors import InputError, shown
 from .files import save_text
+from .units import column_slug
 
 
 @dataclass(frozen=True, eq=False)
@@ -43,6 +44,10 @@ class Table:
         Column key -> smallest printed width.
     missing : str
         What a None or NaN cell prints as (default "-").
+    units : dict
+        Column key -> the unit of its numbers (e.g. "lbf"), for a column whose key does not say it:
+        printed after the header in parentheses, and added to the CSV column name
+        (``fx`` -> ``fx_lbf``).
     """
 
     columns: tuple[str, ...]
@@ -53,6 +58,7 @@ class Table:
     headers: dict[str, str] = field(default_factory=dict)
     widths: dict[str, int] = field(default_factory=dict)
     missing: str = "-"
+    units: dict[str, str] = field(default_factory=dict)
 
     def __len__(self) -> int:
         return len(self.rows)
@@ -90,9 +96,14 @@ class Table:
             out.append(cells)
         return out
 
+    def _head(self, c: str) -> str:
+        """The printed header of column ``c``: its header (or key), then its unit in parentheses."""
+        head = self.headers.get(c, c)
+        return f"{head} ({self.units[c]})" if c in self.units else head
+
     def __str__(self) -> str:
         cells = self._cells()
-        heads = [self.headers.get(c, c) for c in self.columns]
+        heads = [self._head(c) for c in self.columns]
         widths = [max([len(h), self.widths.get(c, 0)] + [len(row[i]) for row in cells])
                   for i, (c, h) in enumerate(zip(self.columns, heads, strict=True))]
         lines = [self.title] if self.title else []
@@ -110,16 +121,16 @@ class Table:
         def cell(text: str) -> str:
             return text.replace("|", "\\|")  # a literal bar (|s|, |Fx|) must not end the cell
 
-        heads = [cell(self.headers.get(c, c)) for c in self.columns]
+        heads = [cell(self._head(c)) for c in self.columns]
         lines = ["| " + " | ".join(heads) + " |", "|" + "---|" * len(self.columns)]
         lines += ["| " + " | ".join(cell(v) for v in row) + " |" for row in self._cells()]
         return "\n".join(([f"**{self.title}**", ""] if self.title else []) + lines + list(self.notes))
 
     def to_csv(self, path: str | Path | None = None) -> str:
-        """Full-precision CSV (one header line)."""
+        """Full-precision CSV (one header line: the column keys, each with its unit when `units` gives one)."""
         out = io.StringIO()
         w = csv.writer(out, lineterminator="\n")
-        w.writerow(self.columns)
+        w.writerow([f"{c}_{column_slug(self.units[c])}" if c in self.units else c for c in self.columns])
         for r in self.rows:
             w.writerow([repr(float(r[c])) if isinstance(r[c], (float, np.floating)) else r[c] for c in self.columns])
         text = out.getvalue()

@@ -222,3 +222,19 @@ def test_printed_and_markdown_headers_carry_the_units(blades):
     damped = mykl.damped_modes(si, 203, "edgewise").table().to_markdown().splitlines()
     header = damped[2]
     assert header.startswith("| mode | \\|s\\| (rad/s) | cpm | per rev |") and header.count(" | ") == 4
+
+
+def test_table_csv_names_the_unit_of_columns_whose_key_does_not(blades):
+    heads, values = {}, {}
+    for u, b in blades.items():
+        load = airloads.uniform(b, convert(1.0, "force_per_length", "ips", u))
+        hub = mykl.hub_loads(mykl.RootLoads.from_responses([mykl.respond(b, 203, load, harmonic=0)]), 4).table()
+        heads[u], values[u] = _csv(hub.to_csv())
+        np.testing.assert_array_equal(hub.column("fz"), values[u][:, 3])  # the keys still name the columns
+    assert heads["ips"] == ["p/rev", "fx_lbf", "fy_lbf", "fz_lbf", "mx_lbf_in", "my_lbf_in", "mz_lbf_in"]
+    assert heads["si"] == ["p/rev", "fx_N", "fy_N", "fz_N", "mx_N_m", "my_N_m", "mz_N_m"]
+    _converts(values["si"], values["ips"], [1] + [POUND_FORCE] * 3 + [LBF_IN] * 3, 1e-8)
+    damped = mykl.damped_modes(blades["si"], 203, "edgewise").table().to_csv().splitlines()[0]
+    assert damped == "mode,abs_s_rad_per_s,cpm,per_rev,damping_ratio"
+    fan = mykl.fan(blades["si"], np.linspace(0.0, 250.0, 4), axis="flatwise", modes=1, progress=False)
+    assert fan.southwell().to_csv().startswith("mode,K,omega0_rad_per_s,omega0_cpm,")

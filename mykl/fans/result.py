@@ -388,8 +388,9 @@ class FanResult:
         -------
         Table
             Columns ``mode``, ``K`` (dimensionless), ``omega0`` (rad/s, the root of the fitted
-            intercept), ``omega0_cpm``, ``r2`` (coefficient of determination of the fit in omega^2)
-            and ``max_rel_residual`` (largest ``|omega_fit - omega| / omega``).
+            intercept; ``omega0_rad_per_s`` in the CSV), ``omega0_cpm``, ``r2`` (coefficient of
+            determination of the fit in omega^2) and ``max_rel_residual`` (largest
+            ``|omega_fit - omega| / omega``).
         """
         sel = np.ones(self.rpm.size, dtype=bool)
         if rpm_range is not None:
@@ -419,7 +420,7 @@ class FanResult:
         return Table(("mode", "K", "omega0", "omega0_cpm", "r2", "max_rel_residual"), rows,
                      title=f"{self.blade.name or 'blade'}: Southwell fit omega^2 = omega0^2 + K Omega^2 over {rng}",
                      formats={"K": ".5f", "omega0": ".6g", "omega0_cpm": ".6g", "r2": ".8f", "max_rel_residual": ".2e"},
-                     headers={"omega0": "omega0 (rad/s)", "omega0_cpm": "omega0 (cpm)"})
+                     headers={"omega0_cpm": "omega0 (cpm)"}, units={"omega0": "rad/s"})
 
     def plot(self, ax=None, per_rev: int | Iterable[int] = 8, unit: str = "cpm", crossings: Table | None = None):
         """Fan diagram (matplotlib). See `mykl.fans.plot.plot_fan`.
