@@ -238,3 +238,26 @@ def test_table_csv_names_the_unit_of_columns_whose_key_does_not(blades):
     assert damped == "mode,abs_s_rad_per_s,cpm,per_rev,damping_ratio"
     fan = mykl.fan(blades["si"], np.linspace(0.0, 250.0, 4), axis="flatwise", modes=1, progress=False)
     assert fan.southwell().to_csv().startswith("mode,K,omega0_rad_per_s,omega0_cpm,")
+
+
+def test_blade_designer_labels_and_numbers_in_both_systems():
+    import html
+
+    from mykl.app import BladeDesigner
+
+    app = BladeDesigner(background=False, fan=False)
+    shown, units = {}, {}
+    for u in ("ips", "si"):
+        app.units.value = u
+        text = html.unescape(re.sub(r"<[^>]+>", " ", app.response_values.value))
+        units[u] = ([lab.value for lab, _ in app._unit_labels], text)
+        shown[u] = (app.shown_response(), app.result.centrifugal_force, app.cf.value)
+    assert units["ips"][0] == ["psi", "in", "lbf in/rad", "lbf in/rad", "lbf in s/rad", "in", "in^4", "in^4"]
+    assert units["si"][0] == ["Pa", "m", "N m/rad", "N m/rad", "N m s/rad", "m", "m^4", "m^4"]
+    assert " lbf in " in units["ips"][1] and " N m " in units["si"][1] and not IPS_WORDS.search(units["si"][1])
+    assert shown["ips"][2].rstrip().endswith("lbf") and shown["si"][2].rstrip().endswith("N")
+    # the same blade in both: the numbers under the labels convert (fields rewritten to 10 digits)
+    (ri, cfi, _), (rs, cfs, _) = shown["ips"], shown["si"]
+    assert cfs == pytest.approx(cfi * POUND_FORCE, rel=1e-8)
+    for key, f in (("tip", INCH), ("shear", POUND_FORCE), ("moment", LBF_IN)):
+        assert rs[key] == pytest.approx(ri[key] * f, rel=1e-6, abs=1e-9 * max(rs["shear"], 1.0) * (key == "moment"))
