@@ -176,7 +176,8 @@ class ModalResult:
             "flap_fraction": self.flap_fraction.tolist(), "hz": self.hz.tolist(), "cpm": self.cpm.tolist(),
             "per_rev": [None if math.isnan(v) else v for v in self.per_rev.tolist()],
             "shapes": {"radius": sh.radius.tolist(), "radius_unit": label(self.blade.units, "length"),
-                       "normalisation": "unit tip deflection",
+                       "normalisation": "unit tip deflection" + (" (the larger of its flatwise and edgewise "
+                                                                  "components)" if sh.coupled else ""),
                        "units": {q: quantity_label(self.blade.units, q, "length") for q in _SHAPES},
                        "components": ["flatwise", "edgewise"] if sh.coupled else [self.axis],
                        **{q: getattr(sh, q).tolist() for q in _SHAPES}},

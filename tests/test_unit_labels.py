@@ -84,6 +84,8 @@ def test_modal_json_states_normalisation_and_units(blades):
         assert shapes["normalisation"] == "unit tip deflection" and shapes["radius_unit"] == length
         assert shapes["units"] == {"deflection": f"{length}/{length}", "slope": f"rad/{length}",
                                    "moment": f"{LABELS[u]['moment']}/{length}", "shear": f"{force}/{length}"}
+    coupled = json.loads(mykl.solve(blades["si"], 203, axis="coupled", modes=2).to_json())["shapes"]
+    assert coupled["normalisation"] == "unit tip deflection (the larger of its flatwise and edgewise components)"
 
 
 @pytest.mark.parametrize("quantity, ips, si", [("deflection", "(in/in)", "(m/m)"), ("slope", "(rad/in)", "(rad/m)"),
