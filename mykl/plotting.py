@@ -31,14 +31,16 @@ def axes_of(ax: Any, figsize: tuple[float, float] | None = None) -> Any:
 
 _QUANTITIES = {"deflection": "deflection", "slope": "slope", "moment": "bending moment", "shear": "shear"}
 
+#: a mode shape's normalisation in words: "length" (per unit tip deflection) or "rad" (per unit tip twist)
+NORMALISED_TO = {"length": "unit tip deflection", "rad": "unit tip twist"}
+
 
 def shape_axis_label(name: str, units: str, quantity: str, per: tuple[str, ...] = ("length",)) -> str:
     """The axis label of a mode-shape quantity with its unit per unit tip deflection ("length") and/or
     per unit tip twist ("rad"), e.g. ``"slope per unit tip deflection (rad/in)"``."""
-    what = {"length": "tip deflection", "rad": "tip twist"}
-    parts = [f"{quantity_label(units, quantity, p)} per unit {what[p]}" for p in per]
+    parts = [f"{quantity_label(units, quantity, p)} per {NORMALISED_TO[p]}" for p in per]
     if len(parts) == 1:
-        return f"{name} per unit {what[per[0]]} ({quantity_label(units, quantity, per[0])})"
+        return f"{name} per {NORMALISED_TO[per[0]]} ({quantity_label(units, quantity, per[0])})"
     return f"{name} ({', '.join(parts)})"
 
 

@@ -8,12 +8,10 @@ from typing import Any, ClassVar
 
 from .checks import check_choice, check_mode_numbers
 from .files import save_text
+from .plotting import NORMALISED_TO as _PER
 from .plotting import axes_of, shape_axis_label
 from .results import ModalResult
 from .units import column_slug, label, quantity_label
-
-#: a normalisation ("length": unit tip deflection, "rad": unit tip twist) in words
-_PER = {"length": "unit tip deflection", "rad": "unit tip twist"}
 
 
 @dataclass(frozen=True, eq=False, repr=False)
