@@ -210,6 +210,8 @@ def plot_convergence(study: ConvergenceStudy, ax=None, modes: Sequence[int] | No
             ax.loglog(x, study.errors_fem[:, k], "s--", color=line.get_color(), label=f"FE, mode {k + 1}")
     ax.set_xlabel("stations")
     ax.set_ylabel(f"relative frequency error (vs {study.reference_kind} reference)")
+    ax.set_title("frequency convergence: transfer matrix (circles)" + (", FE (squares)" if study.errors_fem is not None
+                                                                      else ""))
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize="small")
     return ax

@@ -263,3 +263,13 @@ def test_blade_designer_labels_and_numbers_in_both_systems():
     assert cfs == pytest.approx(cfi * POUND_FORCE, rel=1e-8)
     for key, f in (("tip", INCH), ("shear", POUND_FORCE), ("moment", LBF_IN)):
         assert rs[key] == pytest.approx(ri[key] * f, rel=1e-6, abs=1e-9 * max(rs["shear"], 1.0) * (key == "moment"))
+
+
+def test_convergence_plot_has_a_title_and_dimensionless_axes():
+    import matplotlib.pyplot as plt
+
+    study = mykl.convergence(lambda n: mykl.Blade.uniform(100.0, 0.01, 1e6, segments=n), [4, 8, 16], modes=2)
+    ax = study.plot()
+    assert ax.get_title() == "frequency convergence: transfer matrix (circles), FE (squares)"
+    assert ax.get_xlabel() == "stations" and ax.get_ylabel().startswith("relative frequency error")
+    plt.close(ax.figure)
