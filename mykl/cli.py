@@ -169,7 +169,8 @@ def _add_fan(sub: argparse._SubParsersAction) -> None:
     f.add_argument("--modes", type=int, default=DEFAULT_MODES,
                    help=f"modes per family (default {DEFAULT_MODES}, at most {LIMITS['modes'].high:g})")
     f.add_argument("--rpm-min", type=float, default=0.0, help="lowest speed, RPM (default 0)")
-    f.add_argument("--rpm-max", type=float, default=None, help="highest speed, RPM (default 120 %% of nominal)")
+    f.add_argument("--rpm-max", type=float, default=None,
+                   help="highest speed, RPM (default 120 %% of --operating-rpm, else of the blade's nominal speed)")
     f.add_argument("--speeds", type=int, default=DEFAULT_SPEEDS,
                    help=f"number of speeds (default {DEFAULT_SPEEDS}, at most {LIMITS['speeds'].high:g})")
     f.add_argument("--operating-rpm", type=float, default=None, help="operating speed (default the blade's nominal)")
