@@ -162,8 +162,8 @@ class ModalResult:
 
     def __repr__(self) -> str:
         cpm = ", ".join(f"{v:.1f}" for v in self.cpm[:6]) + (", ..." if self.n_modes > 6 else "")
-        return (f"ModalResult({self.blade.name or 'blade'}, {self.axis}, {self.rpm:g} RPM, {self.convention}: "
-                f"{self.n_modes} mode{'s' if self.n_modes != 1 else ''} at {cpm} cpm)")
+        return (f"{type(self).__name__}({self.blade.name or 'blade'}, {self.axis}, {self.rpm:g} RPM, "
+                f"{self.convention}: {self.n_modes} mode{'s' if self.n_modes != 1 else ''} at {cpm} cpm)")
 
     def to_dict(self) -> dict[str, Any]:
         """Plain data (JSON-ready): settings, frequencies in every unit, shapes root first."""

@@ -125,7 +125,7 @@ def test_shapes_unit_tip_twist_and_read_only():
     r = res.shapes.radius
     assert np.max(np.abs(res.shapes.twist[0] - np.sin(math.pi * r / (2 * L)))) < 1e-3
     assert not res.shapes.twist.flags.writeable and not res.omega.flags.writeable
-    assert res.character == ["torsion"] * 3 and "torsion" in repr(res)
+    assert res.character == ["torsion"] * 3 and "torsion" in repr(res) and repr(res).startswith("TorsionResult(")
     assert res.to_csv().startswith("mode,cpm,radius_in,twist_rad_per_rad,torque_lbf_in_per_rad")
 
 
