@@ -57,6 +57,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .errors import InputError
+from .sensitivity_torsion import _per_omega
 
 if TYPE_CHECKING:  # pragma: no cover
     from .blade import Blade
@@ -102,9 +103,8 @@ def _residual(blade: Blade, result: ModalResult, x: np.ndarray) -> np.ndarray:
 def _derivative(result: ModalResult, x: np.ndarray, mass: np.ndarray, perturbed) -> np.ndarray:
     """``h`` d omega / dp by central differences of the residual energies (``perturbed(sign) -> Blade``
     moves the parameter by ``sign * h``)."""
-    d_w2 = (_residual(perturbed(1.0), result, x) - _residual(perturbed(-1.0), result, x)) / (2.0 * mass)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return np.where(result.omega > 0, d_w2 / (2.0 * result.omega), np.nan)
+    return _per_omega(result, (_residual(perturbed(1.0), result, x) - _residual(perturbed(-1.0), result, x))
+                      / (2.0 * mass))
 
 
 def sensitivity(result: ModalResult, name: str, step: float = STEP) -> np.ndarray:
@@ -178,9 +178,7 @@ def _bending(result: ModalResult, name: str, step: float) -> np.ndarray:
         h = step * max(result.rpm, 1.0)
         out = _rpm_derivative(result, x, mass, h)
     elif name == "hinge_offset":
-        d_w2 = offset_difference(blade, step, lambda moved: _residual(moved, result, x)) / mass
-        with np.errstate(divide="ignore", invalid="ignore"):
-            out = np.where(result.omega > 0, d_w2 / (2.0 * result.omega), np.nan)
+        out = _per_omega(result, offset_difference(blade, step, lambda moved: _residual(moved, result, x)) / mass)
     else:
         field = {"mass": "mass", "ei_flat": "ei_flat", "ei_edge": "ei_edge"}.get(name)
         if name == "ei":
@@ -257,8 +255,7 @@ def _from_segments(result: ModalResult, system, x: np.ndarray, mass: np.ndarray,
         d_w2 = np.zeros((analysed.n_stations, result.n_modes))
         d_w2[1:] = (E - T[:, None] * slope) / ei[:, None]
     out = np.zeros((result.n_modes, result.blade.n_stations))
-    with np.errstate(divide="ignore", invalid="ignore"):
-        out[:, j0:] = np.where(result.omega[:, None] > 0, (d_w2 / mass).T / (2.0 * result.omega[:, None]), np.nan)
+    out[:, j0:] = _per_omega(result, (d_w2 / mass).T)
     return out
 
 
@@ -267,7 +264,6 @@ def _rotary(result: ModalResult, system, x: np.ndarray, mass: np.ndarray, name: 
     ``d(omega^2) = theta^T (Omega^2 C_rot' - omega^2 M_rot') theta / modal mass``, exact."""
     from .checks import RPM_TO_RAD_S
     from .rotary import section_rotary
-    from .sensitivity_torsion import _per_omega
 
     analysed = system.analysed
     n = analysed.n_stations
@@ -295,8 +291,7 @@ def _rpm_derivative(result: ModalResult, x: np.ndarray, mass: np.ndarray, h: flo
 
     plus = _residual(result.blade, dataclasses.replace(result, rpm=result.rpm + h), x)
     minus = _residual(result.blade, dataclasses.replace(result, rpm=result.rpm - h), x)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return np.where(result.omega > 0, (plus - minus) / (2 * h) / mass / (2.0 * result.omega), np.nan)
+    return _per_omega(result, (plus - minus) / (2 * h) / mass)
 
 
 def offset_difference(blade: Blade, step: float, residual) -> np.ndarray:
