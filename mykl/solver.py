@@ -52,7 +52,6 @@ from .errors import InputError, shown
 from .flt import needs_torsion, solve_with_torsion
 from .options import DEFAULT_MODES, SolverOptions, coupled_rounding, options_of
 from .results import ModalResult
-from .root import root_spring
 from .roots import Counter, exact_roots, isolate_by_count, refine, thesis_roots, upper_bound
 from .shapes import mode_shapes
 from .transfer import AXES, CONVENTIONS, Chain, build, propagate
@@ -174,29 +173,26 @@ def _rigid_count(counter: Counter, delta: float) -> int:
     return int(J_pos)
 
 
-def _exact_rigid(blade: Blade) -> int:
-    """Exact zero roots of a rotating blade: the lag about a hinge on the axis without a spring (the in-plane
-    rotation of the whole rotor, `mykl.eigen_solve.rigid_modes`), 1 or 0."""
-    lag_hinge = blade.radius[0] if blade.lag_hinge_offset is None else blade.lag_hinge_offset
-    return int(lag_hinge == 0.0 and root_spring(blade, "edgewise") == 0.0)
-
-
 def _check_near_zero(guide: Chain, pb: Problem) -> None:
     """Refuse a rotating coupled analysis whose lowest roots the transfer matrices cannot resolve.
 
     The coupled transfer matrices hold both bending stiffnesses, so near zero they resolve w^2 only to
     `mykl.options.coupled_rounding` of the stiffest. A hinged blade turning so slowly that a near-rigid flap or
     lag root (w^2 ~ Omega^2) lies below ``1 / ACCURACY`` times that rounding would get that root, and the root
-    count about it, from rounding: it is refused, naming ``rpm``. The exact zero of a lag about a hinge on the
-    axis (`_exact_rigid`) is not such a root.
+    count about it, from rounding: it is refused, naming ``rpm``. An exact zero (the lag about a hinge on the
+    axis, `mykl.eigen_solve.rigid_modes`) is not such a root.
     """
     if pb.axis != "coupled" or pb.Om == 0.0:
         return
-    from .eigen_solve import ACCURACY
+    from .eigen import _assemble_chain
+    from .eigen_solve import ACCURACY, rigid_modes
 
     rounding = coupled_rounding(pb.blade)
     level = rounding / ACCURACY
-    unresolved = int(propagate(guide, np.array([level]), count=True).count[0]) - _exact_rigid(pb.blade)
+    below = int(propagate(guide, np.array([level]), count=True).count[0])
+    if below == 0:
+        return
+    unresolved = below - rigid_modes(_assemble_chain(pb.blade, pb.rpm, pb.axis, pb.pitch, guide)).shape[1]
     if unresolved > 0:
         raise InputError(
             f"rpm: at {pb.rpm:g} RPM the coupled analysis cannot resolve this blade's {unresolved} lowest "
