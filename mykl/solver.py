@@ -179,8 +179,10 @@ def _check_near_zero(guide: Chain, pb: Problem) -> None:
     The coupled transfer matrices hold both bending stiffnesses, so near zero they resolve w^2 only to
     `mykl.options.coupled_rounding` of the stiffest. A hinged blade turning so slowly that a near-rigid flap or
     lag root (w^2 ~ Omega^2) lies below ``1 / ACCURACY`` times that rounding would get that root, and the root
-    count about it, from rounding: it is refused, naming ``rpm``. An exact zero (the lag about a hinge on the
-    axis, `mykl.eigen_solve.rigid_modes`) is not such a root.
+    count about it, from rounding: it is refused, naming ``rpm``. A zero root is not such a root: one at or
+    below the rigid-mode threshold (`SolverOptions.rigid_threshold`, reported as 0), when the rounding is well
+    below that threshold so that the count at it can be trusted; else only an exact one (the lag about a hinge
+    on the axis, `mykl.eigen_solve.rigid_modes`).
     """
     if pb.axis != "coupled" or pb.Om == 0.0:
         return
@@ -189,10 +191,14 @@ def _check_near_zero(guide: Chain, pb: Problem) -> None:
 
     rounding = coupled_rounding(pb.blade)
     level = rounding / ACCURACY
-    below = int(propagate(guide, np.array([level]), count=True).count[0])
-    if below == 0:
+    delta = pb.options.rigid_threshold(pb.blade, pb.Om)
+    counted = np.array([level, delta]) if 10.0 * rounding <= delta else np.array([level])
+    counts = propagate(guide, counted, count=True).count
+    if counts[0] == 0:
         return
-    unresolved = below - rigid_modes(_assemble_chain(pb.blade, pb.rpm, pb.axis, pb.pitch, guide)).shape[1]
+    zeros = counts[1] if counted.size == 2 else rigid_modes(
+        _assemble_chain(pb.blade, pb.rpm, pb.axis, pb.pitch, guide)).shape[1]
+    unresolved = int(counts[0] - zeros)
     if unresolved > 0:
         raise InputError(
             f"rpm: at {pb.rpm:g} RPM the coupled analysis cannot resolve this blade's {unresolved} lowest "

@@ -88,6 +88,19 @@ def test_a_hinge_on_the_axis_lags_exactly_rigidly_and_is_not_refused_for_it():
     np.testing.assert_allclose(t[1:], e[1:], rtol=1e-10)
 
 
+def test_a_lag_root_below_the_rigid_threshold_is_a_zero_mode_not_an_unresolved_root():
+    """A hinge 1e-10 in from the axis: the lag's w^2 = nu^2 Omega^2 (nu^2 = e S / I, about 1.5e-12) is below the
+    rigid-mode threshold (1e-10 Omega^2), so both methods report it as a zero mode, at a normal speed as at a slow
+    one where the rounding is still far below that threshold; the transfer search refused it as unresolved."""
+    blade = mykl.Blade.uniform(100.0, 0.01, 1e6, ei_edge=3e7, segments=20, root="hinged", root_radius=1e-10)
+    for rpm in (300.0, 10.0):
+        e = mykl.solve(blade, rpm, "coupled", modes=3).omega
+        t = mykl.solve(blade, rpm, "coupled", modes=3, method="transfer").omega
+        assert e[0] == t[0] == 0.0
+        np.testing.assert_allclose(t[1:], e[1:], rtol=1e-10)
+        assert t[1] / (rpm * RPM_TO_RAD_S) == pytest.approx(1.0, rel=1e-3)  # the rigid flap, 1/rev (e ~ 0)
+
+
 @pytest.mark.slow
 def test_the_coupled_rounding_bounds_the_transfer_roots_near_zero_on_random_blades():
     """`mykl.options.COUPLED_ROUNDING`: on random hinged, twisted, pitched blades (3 to 120 stations, edgewise
