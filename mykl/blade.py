@@ -248,6 +248,12 @@ class Blade:
         return min(float(np.min(self.ei_flat[1:])), float(np.min(self.ei_edge[1:])))
 
     @cached_property
+    def _max_segment_ei(self) -> float:
+        """The largest bending stiffness of any segment, flatwise or edgewise (stiffness; the root station's
+        unused value left out): the stiffest bending scale, which sets the coupled transfer matrices' rounding."""
+        return max(float(np.max(self.ei_flat[1:])), float(np.max(self.ei_edge[1:])))
+
+    @cached_property
     def _mean_segment_ei(self) -> float:
         """The mean bending stiffness of the segments, flatwise and edgewise together (stiffness;
         the state scaling of `mykl.transfer.state_scale`)."""

@@ -50,7 +50,7 @@ from .checks import check_choice, check_finite, check_modes, rpm_to_rad_s, speed
 from .derivation_torsion import numeric_matrices, numeric_station
 from .errors import InputError
 from .isolation import back_substitute, lowest_roots, null_vectors, repeat_ranks
-from .options import DEFAULT_MODES, DEFAULT_OPTIONS
+from .options import DEFAULT_MODES, DEFAULT_OPTIONS, bending_scale
 from .shape_results import StationShapesResult
 from .torsion import require_torsion, segment_gj
 from .transfer import _LAYOUT, Propagation, _negative_count, _orthonormalise, _rank
@@ -197,11 +197,9 @@ def propagate(chain: FLTChain, w2: np.ndarray, count: bool = True, keep: bool = 
 
 def frequency_scale(blade: Blade, Omega: float) -> float:
     """A reference w^2 (rad^2/s^2): rotation plus bending and torsion estimates."""
-    L = max(blade.length, 1e-300)
-    ei = min(float(np.min(blade.ei_flat[1:])), float(np.min(blade.ei_edge[1:])))
     inertia = float(np.sum(blade.section("flap_inertia") + blade.section("lag_inertia")))
-    bending = ei / (blade.total_mass * L**3)
-    torsion = float(np.min(blade.gj[1:])) / (inertia * L) if inertia > 0 else bending
+    bending = bending_scale(blade)
+    torsion = float(np.min(blade.gj[1:])) / (inertia * max(blade.length, 1e-300)) if inertia > 0 else bending
     return Omega**2 + min(bending, torsion)
 
 

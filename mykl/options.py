@@ -151,7 +151,7 @@ class SolverOptions:
         modes told from rounding: an `InputError` naming ``rpm`` says so, with the slowest speed
         that can be resolved.
         """
-        bend = blade._min_segment_ei / ((blade.total_mass + extra_mass) * max(blade.length, 1e-300) ** 3)
+        bend = bending_scale(blade, extra_mass=extra_mass)
         if Om == 0.0:
             return self.rigid_tol * bend
         floor = self.rigid_floor * bend
@@ -165,19 +165,23 @@ class SolverOptions:
         return max(self.rigid_tol * Om**2, floor)
 
 
-#: The rounding of w^2 near zero of the coupled (8x8) transfer matrices, in units of
-#: ``eps (max EI / min EI) min(EI) / (sum(m) L^3)``: the flatwise and edgewise stiffnesses share one matrix, so
-#: the rounding follows the stiffest of them. Against the assembled eigenproblem, on random hinged, twisted and
-#: pitched blades, the transfer roots near zero are off by at most about half of this
-#: (tests/test_low_speed.py checks it).
+def bending_scale(blade: Any, ei: float | None = None, extra_mass: float = 0.0) -> float:
+    """``EI / (sum(m) L^3)`` (rad^2/s^2), the blade's bending frequency scale squared, for the softest segment's
+    stiffness (`mykl.Blade._min_segment_ei`) or the given ``ei``; ``extra_mass`` adds to ``sum(m)``."""
+    ei = blade._min_segment_ei if ei is None else ei
+    return ei / ((blade.total_mass + extra_mass) * max(blade.length, 1e-300) ** 3)
+
+
+#: The rounding of w^2 near zero of the coupled (8x8) transfer matrices, in units of eps times the stiffest
+#: segment's `bending_scale`: the flatwise and edgewise stiffnesses share one matrix, so the rounding follows the
+#: stiffest of them. Against the assembled eigenproblem, on random hinged, twisted and pitched blades, the
+#: transfer roots near zero are off by at most about half of this (tests/test_low_speed.py checks it).
 COUPLED_ROUNDING = 8.0
 
 
 def coupled_rounding(blade: Any) -> float:
     """The rounding (rad^2/s^2) of the coupled transfer matrices' w^2 near zero (`COUPLED_ROUNDING`)."""
-    eps = float(np.finfo(float).eps)
-    stiffest = max(float(np.max(blade.ei_flat[1:], initial=0.0)), float(np.max(blade.ei_edge[1:], initial=0.0)))
-    return COUPLED_ROUNDING * eps * stiffest / (blade.total_mass * max(blade.length, 1e-300) ** 3)
+    return COUPLED_ROUNDING * float(np.finfo(float).eps) * bending_scale(blade, blade._max_segment_ei)
 
 
 #: The defaults used when no ``options`` are given.

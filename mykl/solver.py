@@ -50,7 +50,7 @@ from .blade import Blade, resolve
 from .checks import RAD_S_TO_RPM, RPM_TO_RAD_S, as_array, as_pair, check_choice, check_modes, check_pitch, speed_of
 from .errors import InputError, shown
 from .flt import needs_torsion, solve_with_torsion
-from .options import DEFAULT_MODES, SolverOptions, coupled_rounding, options_of
+from .options import DEFAULT_MODES, SolverOptions, bending_scale, coupled_rounding, options_of
 from .results import ModalResult
 from .roots import Counter, exact_roots, isolate_by_count, refine, thesis_roots, upper_bound
 from .shapes import mode_shapes
@@ -63,8 +63,7 @@ def frequency_scale(blade: Blade, Om: float) -> float:
     ``Om^2 + min(EI) / (sum(m) L^3)``: the rigid-mode threshold and the start of the search
     are taken relative to it (see `SolverOptions.rigid_tol`).
     """
-    length = max(blade.length, 1e-300)
-    return Om**2 + blade._min_segment_ei / (blade.total_mass * length**3)
+    return Om**2 + bending_scale(blade)
 
 
 # ------------------------------------------------------------------ the checked problem
