@@ -38,10 +38,9 @@ NORMALISED_TO = {"length": "unit tip deflection", "rad": "unit tip twist"}
 def shape_axis_label(name: str, units: str, quantity: str, per: tuple[str, ...] = ("length",)) -> str:
     """The axis label of a mode-shape quantity with its unit per unit tip deflection ("length") and/or
     per unit tip twist ("rad"), e.g. ``"slope per unit tip deflection (rad/in)"``."""
-    parts = [f"{quantity_label(units, quantity, p)} per {NORMALISED_TO[p]}" for p in per]
-    if len(parts) == 1:
+    if len(per) == 1:
         return f"{name} per {NORMALISED_TO[per[0]]} ({quantity_label(units, quantity, per[0])})"
-    return f"{name} ({', '.join(parts)})"
+    return f"{name} ({', '.join(f'{quantity_label(units, quantity, p)} per {NORMALISED_TO[p]}' for p in per)})"
 
 
 def plot_modes(result: ModalResult, ax=None, modes: Sequence[int] | None = None, quantity: str = "deflection"):
