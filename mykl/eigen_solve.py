@@ -67,31 +67,34 @@ def massless(system: LumpedSystem) -> np.ndarray:
     return np.flatnonzero(~moving)
 
 
-def _condensed(K_bb: np.ndarray, K_ba: np.ndarray, per_station: int) -> np.ndarray:
-    """``K_bb^-1 K_ba``: the massless unknowns' static response to the moving ones.
+def _condensed(K: np.ndarray, b: np.ndarray, K_ba: np.ndarray, per_station: int) -> np.ndarray:
+    """``K_bb^-1 K_ba``: the massless unknowns ``b``'s static response to the moving ones (``K_ba`` their
+    coupling, rows ``b`` of ``K``, Fortran-ordered: LAPACK then reads it without a copy).
 
     ``K_bb``, the massless unknowns' stiffness, is banded: a segment couples the unknowns of two adjacent
     stations, so with at most ``per_station`` massless unknowns at a station (ordered station by station)
     its bandwidth is at most ``2 per_station - 1`` (tridiagonal for the slopes of a flatwise or edgewise
-    blade). For a blade that is not statically unstable it is positive definite: a banded Cholesky solve
-    (LAPACK ``ptsv`` or ``pbsv``, cost linear in the stations) answers; otherwise the general solve does.
+    blade), and only its diagonals are gathered from ``K``. For a blade that is not statically unstable it
+    is positive definite: a banded Cholesky solve (LAPACK ``ptsv`` or ``pbsv``, cost linear in the stations)
+    answers; otherwise the general solve does.
     """
     import scipy.linalg.lapack as lapack
 
-    nb = K_bb.shape[0]
+    nb = b.size
     if nb == 0:
         return np.zeros(K_ba.shape)
-    if nb == 1:  # LAPACK's ptsv takes no empty off-diagonal
-        return np.linalg.solve(K_bb, K_ba)
     u = min(2 * per_station - 1, nb - 1)
-    if u <= 1:
-        _, _, R, info = lapack.dptsv(np.diagonal(K_bb), np.diagonal(K_bb, 1), K_ba)
-    else:
-        band = np.zeros((u + 1, nb))
-        for k in range(u + 1):
-            band[u - k, k:] = np.diagonal(K_bb, k)
-        _, R, info = lapack.dpbsv(band, K_ba)
-    return R if info == 0 else np.linalg.solve(K_bb, K_ba)
+    if nb > 1:  # LAPACK's ptsv takes no empty off-diagonal
+        if u <= 1:
+            _, _, R, info = lapack.dptsv(K[b, b], K[b[:-1], b[1:]], K_ba)
+        else:
+            band = np.zeros((u + 1, nb))
+            for k in range(u + 1):
+                band[u - k, k:] = K[b[:nb - k], b[k:]]
+            _, R, info = lapack.dpbsv(band, K_ba)
+        if info == 0:
+            return R
+    return np.linalg.solve(K[np.ix_(b, b)], K_ba)
 
 
 def lowest_pairs(K: np.ndarray, a: np.ndarray, b: np.ndarray, select: dict, per_station: int,
@@ -106,28 +109,32 @@ def lowest_pairs(K: np.ndarray, a: np.ndarray, b: np.ndarray, select: dict, per_
     """
     import scipy.linalg.lapack as lapack
 
-    K_b = K.take(b, axis=0)
-    K_ba = K_b.take(a, axis=1)
-    R = _condensed(K_b.take(b, axis=1), K_ba, per_station)
-    K_c = K.take(a, axis=0).take(a, axis=1) - K_ba.T @ R
+    K_a = K.take(a, axis=0)
+    K_ab = K_a.take(b, axis=1)
+    R = _condensed(K, b, K_ab.T, per_station)  # K_ab^T (= K_ba, K symmetric) is Fortran-ordered
+    K_c = K_a.take(a, axis=1)
+    K_c -= K_ab @ R
     if M_aa is None:
         s = 1.0 / np.sqrt(mass)
-        A = K_c * np.outer(s, s)
+        A = K_c * s
+        A *= s[:, None]
         S = None
     else:
         A, S = _reduce_mass(K_c, M_aa)
     if "subset_by_index" in select:
         lo, hi = select["subset_by_index"]
-        w2, u, found, _, info = lapack.dsyevr(A, compute_v=1, range="I", lower=1, il=lo + 1, iu=hi + 1)
+        w2, u, found, _, info = lapack.dsyevr(A, compute_v=1, range="I", lower=1, il=lo + 1, iu=hi + 1,
+                                              overwrite_a=1)
     else:
         lo, hi = select["subset_by_value"]
-        w2, u, found, _, info = lapack.dsyevr(A, compute_v=1, range="V", lower=1, vl=lo, vu=hi)
+        w2, u, found, _, info = lapack.dsyevr(A, compute_v=1, range="V", lower=1, vl=lo, vu=hi, overwrite_a=1)
     if info != 0:
         raise np.linalg.LinAlgError(f"LAPACK syevr failed (info = {info}) on the condensed problem")
     w2, u = w2[:found], u[:, :found]
-    x = np.zeros((K.shape[0], w2.size))
-    x[a] = u * s[:, None] if S is None else S @ u
-    x[b] = -R @ x[a]
+    x = np.empty((K.shape[0], w2.size))
+    x_a = u * s[:, None] if S is None else S @ u
+    x[a] = x_a
+    x[b] = -R @ x_a
     return w2, x
 
 
