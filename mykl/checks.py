@@ -272,12 +272,18 @@ def check_range(name: str, value: Any, limit: str, what: str = "a number") -> fl
     return v
 
 
-def check_count(name: str, value: Any, limit: str | None = None, what: str = "a count") -> int:
-    """An integer (not a boolean, not a float) within ``LIMITS[limit or name]``, or an InputError naming ``name``."""
+def check_count(name: str, value: Any, limit: str | None = None, what: str = "a count", low: int | None = None,
+                why: str = "") -> int:
+    """An integer (not a boolean, not a float) within ``LIMITS[limit or name]``, or an InputError naming ``name``.
+
+    ``low`` raises the table's lower bound where a model needs more (``why`` says why, in the message):
+    the multiblade model's three blades, a resampled blade's two segments.
+    """
     lim = LIMITS[limit or name]
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)) or value < lim.low:
-        raise InputError(f"{name}: {shown(value)} is not {what}; give an integer from {lim.low:g} to {lim.high:g}",
-                         field=name, value=value)
+    least = lim.low if low is None else max(low, lim.low)
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)) or value < least:
+        raise InputError(f"{name}: {shown(value)} is not {what}; give an integer from {least:g} to {lim.high:g}"
+                         + (f" ({why})" if why else ""), field=name, value=value)
     if value > lim.high:
         raise InputError(f"{name}: {shown(value)} is more than the limit of {f'{lim.high:g} {lim.unit}'.strip()} "
                          f"(mykl.checks.LIMITS['{limit or name}']: {lim.why})", field=name, value=value)

@@ -103,10 +103,9 @@ class Coleman:
     units: str = "ips"
 
     def __post_init__(self) -> None:
-        if isinstance(self.blades, bool) or not isinstance(self.blades, (int, np.integer)) or self.blades < 3:
-            raise InputError(f"blades: {shown(self.blades)}; the multiblade model needs an integer >= 3 (a 2-bladed "
-                             "rotor has periodic coefficients)", field="blades", value=self.blades)
-        object.__setattr__(self, "blades", check_count("blades", self.blades, what="a number of blades"))
+        object.__setattr__(self, "blades", check_count(
+            "blades", self.blades, what="a number of blades", low=3,
+            why="the multiblade model needs three or more: a 2-bladed rotor has periodic coefficients"))
         for name in ("lag_inertia", "lag_moment", "blade_mass"):
             check_positive(name, getattr(self, name))
         if check_finite("lag_damper", self.lag_damper) < 0:
@@ -331,10 +330,9 @@ def ground_resonance(blade: Blade | str, rpm: Sequence[float] | np.ndarray, blad
     rpm = as_array("rpm", rpm)
     if rpm.size < 2 or not np.all(np.isfinite(rpm)) or np.any(np.diff(rpm) <= 0) or rpm[0] < 0:
         return sweep(model, rpm, 1.0)  # the speed check's error
-    if lag_samples is not None and (isinstance(lag_samples, bool) or not isinstance(lag_samples, (int, np.integer))
-                                    or lag_samples < 4):
-        raise InputError(f"lag_samples: {shown(lag_samples)}; give an integer >= 4 or None (every speed)",
-                         field="lag_samples", value=lag_samples)
+    if lag_samples is not None:
+        lag_samples = check_count("lag_samples", lag_samples, "speeds", "a number of sample speeds", low=4,
+                                  why="the lag frequency's cubic spline; or None: every speed")
     w_lag = lag_frequencies(blade, rpm, lag_samples)
     if not np.all(w_lag > 0):
         at = float(rpm[np.flatnonzero(~(w_lag > 0))[0]])

@@ -249,10 +249,8 @@ class HubLoads:
 
 
 def _check_blades(blades) -> int:
-    if isinstance(blades, bool) or not isinstance(blades, (int, np.integer)) or blades < 2:
-        raise InputError(f"blades: {shown(blades)} is not a number of blades; give an integer >= 2",
-                         field="blades", value=blades)
-    return check_count("blades", blades, what="a number of blades")
+    return check_count("blades", blades, what="a number of blades", low=2,
+                       why="the hub sums equally spaced blades")
 
 
 def hub_loads(root_loads: RootLoads, blades: int, dissimilar: Mapping[int, RootLoads] | None = None) -> HubLoads:

@@ -27,7 +27,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .checks import LIMITS, check_finite
+from .checks import check_count, check_finite
 from .errors import InputError, shown
 
 if TYPE_CHECKING:
@@ -101,11 +101,7 @@ def resample(blade: Blade, segments: int, tip_mass: float = 0.0) -> Blade:
         Same root kind, root and tip radii, units, hardware and name (with the segment count
         appended); total mass exact, root centrifugal force and frequencies to O(h^2).
     """
-    top = LIMITS["segments"].high
-    if isinstance(segments, bool) or not isinstance(segments, (int, np.integer)) or not 2 <= segments <= top:
-        raise InputError(f"segments: {shown(segments)} is not a whole number from 2 to {top:g} "
-                         "(mykl.checks.LIMITS['segments']); give the number of equal segments of the new blade",
-                         field="segments", value=segments)
+    segments = check_count("segments", segments, what="a number of equal segments of the new blade", low=2)
     tip_mass = check_finite("tip_mass", tip_mass)
     if not (0.0 <= tip_mass <= float(blade.mass[-1])):
         raise InputError(f"tip_mass: {shown(tip_mass)} is not between 0 and the tip station's mass "
