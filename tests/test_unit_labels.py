@@ -201,9 +201,10 @@ def test_no_ips_label_in_si_titles_and_reprs(blades):
 def test_explorers_label_axes_and_take_defaults_in_the_blades_units(blades):
     from mykl.widgets.rotor_explorers import HubLoadsExplorer, ResponseExplorer
 
-    hub = {}
+    hub, tip = {}, {}
     for u, b in blades.items():
         w = ResponseExplorer(b, 203)
+        tip[u] = np.abs(w.result.tip)
         assert [a.get_ylabel() for a in w.axes] == [f"tip amplitude ({LABELS[u]['length']})",
                                                     f"|deflection| ({LABELS[u]['length']})"]
         h = HubLoadsExplorer(b, 203, top=2)
@@ -211,6 +212,8 @@ def test_explorers_label_axes_and_take_defaults_in_the_blades_units(blades):
         hub[u] = np.abs(h.result.fz)
     # the default chord (the H-3's 18.25 in) is the same chord in both systems: the same loads, converted
     np.testing.assert_allclose(hub["si"], hub["ips"] * POUND_FORCE, rtol=1e-6, atol=1e-9 * hub["si"].max())
+    # and the response explorer's default load (100 lbf in all) is the same load: the same tip response, converted
+    np.testing.assert_allclose(tip["si"], tip["ips"] * INCH, rtol=1e-8)
 
 
 def test_printed_and_markdown_headers_carry_the_units(blades):

@@ -27,8 +27,10 @@ from .base import Explorer, decorate
 LOADS = ("uniform", "linear (zero at the root)", "tip force")
 
 
-def station_loads(blade: Blade, shape: str, total: float = 100.0) -> np.ndarray:
-    """Station forces of a named load shape with the given total (the blade's force unit)."""
+def station_loads(blade: Blade, shape: str, total: float | None = None) -> np.ndarray:
+    """Station forces of a named load shape with the given total (the blade's force unit; default 100 lbf
+    in the blade's units, so that an ips and an SI blade see the same load)."""
+    total = convert(100.0, "force", "ips", blade.units) if total is None else total
     if shape == "uniform":
         f = airloads.uniform(blade, 1.0)
     elif shape.startswith("linear"):
