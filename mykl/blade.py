@@ -239,30 +239,41 @@ class Blade:
     @cached_property
     def total_mass(self) -> float:
         """Sum of the station masses (mass)."""
-        return float(self.mass.sum())
+        return float(np.add.reduce(self.mass))
+
+    @cached_property
+    def _segment_ei(self) -> np.ndarray:
+        """(2, n_seg) tip first: the flatwise (row 0) and edgewise (row 1) bending stiffness of each segment
+        (stiffness; the root station's unused value left out), read-only: the source of the properties below."""
+        ei = np.empty((2, self.radius.size - 1))
+        ei[0] = self.ei_flat[:0:-1]
+        ei[1] = self.ei_edge[:0:-1]
+        ei.setflags(write=False)
+        return ei
 
     @cached_property
     def _min_segment_ei(self) -> float:
         """The smallest bending stiffness of any segment, flatwise or edgewise (stiffness; the root
         station's unused value left out): the softest bending scale of `mykl.options.SolverOptions`."""
-        return min(float(np.min(self.ei_flat[1:])), float(np.min(self.ei_edge[1:])))
+        return float(np.minimum.reduce(self._segment_ei, axis=None))
 
     @cached_property
     def _max_segment_ei(self) -> float:
         """The largest bending stiffness of any segment, flatwise or edgewise (stiffness; the root station's
         unused value left out): the stiffest bending scale, which sets the coupled transfer matrices' rounding."""
-        return max(float(np.max(self.ei_flat[1:])), float(np.max(self.ei_edge[1:])))
+        return float(np.maximum.reduce(self._segment_ei, axis=None))
 
     @cached_property
     def _mean_segment_ei(self) -> float:
         """The mean bending stiffness of the segments, flatwise and edgewise together (stiffness;
         the state scaling of `mykl.transfer.state_scale`)."""
-        return float(np.mean(np.concatenate([self.ei_flat[::-1][:-1], self.ei_edge[::-1][:-1]])))
+        ei = self._segment_ei
+        return float(np.add.reduce(ei, axis=None)) / ei.size
 
     @cached_property
     def _softer_segment_ei(self) -> np.ndarray:
         """(n_seg,) tip first: the smaller of each segment's flatwise and edgewise stiffness (stiffness)."""
-        ei = np.minimum(self.ei_flat[::-1][:-1], self.ei_edge[::-1][:-1])
+        ei = np.minimum(self._segment_ei[0], self._segment_ei[1])
         ei.setflags(write=False)
         return ei
 
@@ -270,14 +281,14 @@ class Blade:
     def _first_moments(self) -> np.ndarray:
         """(n_seg,) tip first: ``sum(m r)`` over the stations outboard of each segment (mass x length),
         its centrifugal tension per unit ``Omega^2`` (thesis Eq. 24; `mykl.transfer.tensions`)."""
-        moments = np.cumsum(self.mass[::-1] * self.radius[::-1])[:-1]
+        moments = np.add.accumulate(self.mass[::-1] * self.radius[::-1])[:-1]
         moments.setflags(write=False)
         return moments
 
     @cached_property
     def _mass_moment(self) -> float:
         """``sum(m r)`` over every station (mass x length): the root tension per unit ``Omega^2``."""
-        return float(np.sum(self.mass * self.radius))
+        return float(np.add.reduce(self.mass * self.radius))
 
     def centrifugal_force(self, rpm: float) -> float:
         """Centrifugal tension at the root station, sum of m_i Omega^2 r_i (thesis Eq. 24), force units."""

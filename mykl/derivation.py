@@ -225,29 +225,36 @@ def _series(e: np.ndarray, k: int | tuple[int, ...], top: float | None = None) -
     out: the result is the same to the last bit as the full 12 terms' (summed from the first term on).
     """
     ks = (k,) if isinstance(k, int) else k
-    table = _series_table(ks, e.ndim)
+    table = _series_table(ks, e.ndim, e.shape[-1] if e.ndim else 0)
     if top is None:
         top = float(np.abs(e).max()) if e.size else 0.0
     needed = _terms_needed(top, min(ks))
     if needed == 1:
         acc = table[0] * np.ones_like(e)
     else:
-        term = table[0] * e  # term_j = term_{j-1} e / ((2j + k)(2j + k + 1))
+        # ``e`` once per series, so that every step below is an operation on operands of one shape (on small
+        # arrays NumPy's broadcasting loops cost about twice as much as the plain ones)
+        ee = np.empty((len(ks),) + e.shape, dtype=e.dtype)
+        ee[...] = e
+        term = table[0] * ee  # term_j = term_{j-1} e / ((2j + k)(2j + k + 1))
         term /= table[1]
         acc = term + table[0]
         for j in range(2, needed):
-            term *= e
+            term *= ee
             term /= table[j]
             acc += term
     return acc[0] if isinstance(k, int) else acc
 
 
-@cache
-def _series_table(ks: tuple[int, ...], ndim: int) -> np.ndarray:
+@lru_cache(maxsize=64)
+def _series_table(ks: tuple[int, ...], ndim: int, n: int) -> np.ndarray:
     """`_series`' first terms ``1/(k + 1)!`` (row 0) and divisors ``(2j + k)(2j + k + 1)`` (row j), (12, len(ks),
-    1, ...) with ``ndim`` trailing axes of length 1 (to broadcast against ``e``)."""
+    1, ..., n) for an ``e`` of ``ndim`` axes, the last of length ``n`` (nothing after ``len(ks)`` when ``ndim``
+    is 0): each row is as long as ``e``'s last axis, contiguous, broadcast only along its leading axes."""
     rows = [[1.0 / math.factorial(q + 1)] + [float((2 * j + q) * (2 * j + q + 1)) for j in range(1, 12)] for q in ks]
     table = np.array(rows).T.reshape((12, len(ks)) + (1,) * ndim)
+    if ndim:
+        table = np.repeat(table, n, axis=-1)
     table.setflags(write=False)
     return table
 

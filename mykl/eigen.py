@@ -47,6 +47,7 @@ slopes); frequencies in rad/s.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import cached_property, lru_cache
 
@@ -200,19 +201,8 @@ class LumpedSystem:
     @cached_property
     def K_scaled(self) -> np.ndarray:
         """Dense scaled stiffness (n, n), station stiffness and root springs included."""
-        d = self.per_station
         N = self.station_dofs.size  # every station displacement, the fixed ones too
-        full = np.zeros((N, N))
-        # segment j couples stations j and j + 1: rows and columns d j to d j + 2d of `full`. Adjacent
-        # segments share a station: the even segments, then the odd ones, are each a set of disjoint
-        # blocks on the diagonal, added as one strided view; every entry gets at most one term of each
-        step = full.strides[0] + full.strides[1]  # one station displacement down the diagonal
-        for first in (0, 1):
-            part = self.elements[first::2]
-            if part.shape[0]:
-                blocks = np.ndarray(part.shape, buffer=full, offset=first * d * step,
-                                    strides=(2 * d * step,) + full.strides)
-                blocks += part
+        full = dense_sum(self.elements, self.per_station)
         f0 = int(self.free[0])
         if self.free.size == N - f0:  # the unknowns are every displacement from f0 on (the root's fixed before)
             K = full[f0:, f0:]
@@ -429,6 +419,35 @@ def _numbering(n_st: int, dim: int, root_free: tuple[int, ...], names: tuple[str
     for arr in (free, element_dofs, station_dofs, disp_rows):
         arr.setflags(write=False)
     return free, element_dofs, station_dofs, disp_rows, dofs
+
+
+def dense_sum(elements: np.ndarray, d: int) -> np.ndarray:
+    """The sum (..., N, N) of the segment matrices ``elements`` (..., n_seg, 2d, 2d) on every station displacement
+    (``N = d (n_seg + 1)``, root first, the ones the root fixes included): segment ``j`` couples stations ``j``
+    and ``j + 1``, rows and columns ``d j`` to ``d j + 2d``.
+
+    One `numpy.bincount` of the entries at their places (`_entry_places`); an entry where two segments meet (at
+    their shared station) is the sum of their two terms, ``a + b``, whichever comes first.
+    """
+    lead, n_seg = elements.shape[:-3], elements.shape[-3]
+    N = d * (n_seg + 1)
+    places = _entry_places(n_seg, d)
+    count = math.prod(lead)
+    if count != 1:  # one (N, N) matrix after another
+        places = (np.arange(count)[:, None] * (N * N) + places).reshape(-1)
+    return np.bincount(places, weights=elements.reshape(-1), minlength=count * N * N).reshape(lead + (N, N))
+
+
+@lru_cache(maxsize=64)
+def _entry_places(n_seg: int, d: int) -> np.ndarray:
+    """The flat index in the (N, N) matrix of `dense_sum` of each entry of the (n_seg, 2d, 2d) segment matrices,
+    (n_seg * 4 d^2,) in their order, read-only."""
+    N = d * (n_seg + 1)
+    first = d * np.arange(n_seg)[:, None, None]  # the first station displacement of each segment
+    local = np.arange(2 * d)
+    places = ((first + local[:, None]) * N + first + local[None, :]).reshape(-1)
+    places.setflags(write=False)
+    return places
 
 
 def _station_blocks(analysed: Blade, chain: Chain, axis: str) -> tuple[np.ndarray, np.ndarray]:

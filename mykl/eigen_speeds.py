@@ -26,7 +26,7 @@ import numpy as np
 
 from .blade import Blade
 from .checks import RPM_TO_RAD_S
-from .eigen import LumpedSystem, assemble, segment_matrices
+from .eigen import LumpedSystem, assemble, dense_sum, segment_matrices
 from .eigen_method import states
 from .eigen_solve import DENSE_LIMIT, _reduce_mass, certify, massless, rigid_modes
 from .options import SolverOptions
@@ -66,12 +66,8 @@ class SpeedSystems:
         """Stack of the scaled stiffness matrices (S, n, n), the station stiffness ``Omega^2 C`` included."""
         t = self.template
         n = t.n
-        K = np.zeros((self.rpm.size, n + 1, n + 1))  # the extra last row/column collects the fixed unknowns
-        idx = np.where(t.element_dofs < 0, n, t.element_dofs)
-        for parity in (0, 1):  # alternate segments share no station: each half is one vectorised sum
-            e = idx[parity::2]
-            K[:, e[:, :, None], e[:, None, :]] += self.elements[:, parity::2]
-        K = K[:, :-1, :-1]
+        full = dense_sum(self.elements, t.per_station)  # (S, N, N) on every station displacement
+        K = full[:, t.free[:, None], t.free]
         diag = np.arange(n)
         K[:, diag, diag] += t.spring + self.omega2[:, None] * t._station[0]
         r, c, v = t._station[1]

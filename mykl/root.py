@@ -166,10 +166,10 @@ def root_condition(spring: complex | np.ndarray) -> np.ndarray:
     k = np.asarray(spring)
     B = np.zeros(k.shape + (2, 4), dtype=complex if np.iscomplexobj(k) else float)
     B[..., 0, 3] = 1.0
-    clamp = np.isinf(k)
-    with np.errstate(invalid="ignore"):  # inf / inf where clamped: replaced below
-        B[..., 1, 1] = np.where(clamp, 0.0, 1.0 / (1.0 + np.abs(k)))
-        B[..., 1, 2] = np.where(clamp, 1.0, -k / (1.0 + np.abs(k)))
+    size = 1.0 + np.abs(k)
+    np.divide(1.0, size, out=B[..., 1, 1])  # 0 where clamped (1 / inf)
+    B[..., 1, 2] = 1.0  # the clamp's row; elsewhere -K / (1 + |K|), not computed where clamped (no inf / inf)
+    np.divide(-k, size, out=B[..., 1, 2], where=~np.isinf(k))
     return B
 
 

@@ -37,7 +37,7 @@ def segment_matrices(fields: np.ndarray, dim: int) -> np.ndarray:
     np.negative(K_io, out=E[..., :d, d:])
     E[..., d:, :d] = K_oi
     E[..., d:, d:] = K_oo
-    E += np.swapaxes(E, -1, -2)  # NumPy buffers the overlapping operands: (E + E^T) / 2, symmetric exactly
+    E = E + np.swapaxes(E, -1, -2)  # (E + E^T) / 2: symmetric exactly
     E *= 0.5
     return E
 
