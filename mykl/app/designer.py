@@ -5,7 +5,10 @@ Inputs
     modes, root (hinged / hingeless), axis (flatwise / edgewise / coupled), blade form (uniform:
     length, total weight or mass per length, I; nonuniform: an editable station table), presets
     (the bundled H-3 and H-3R blades, the thesis's uniform validation beam), a blade file
-    (TOML/CSV) to open, saving and downloads, rotor speed (RPM), hinge offset e, units
+    (TOML/CSV) to open (what it holds beyond the fields, such as torsion and section properties, a
+    pitch link or an outboard lag hinge, is kept, and named, while the table keeps its stations; a
+    flap-lag-torsion blade's coupled axis is then solved as such), saving and downloads, rotor
+    speed (RPM), hinge offset e, units
     (inch-pound or SI), model convention and collective pitch (coupled).
 Outputs
     centrifugal force at the root (thesis Eq. 24), each natural frequency in cpm, Hz and per
@@ -101,6 +104,7 @@ class BladeDesigner(FileMixin, ResponsePanel, DesignerView):
         self._suspend = 0
         self._name = ""
         self._loaded_table: str | None = None
+        self._loaded: Blade | None = None  # the blade last opened: what it holds beyond the fields is kept
         self._fan_enabled = bool(fan)
         self.jobs = Jobs(on_progress=self._show_progress, on_error=self._unexpected)
         self._lock = self.jobs.lock
@@ -115,7 +119,7 @@ class BladeDesigner(FileMixin, ResponsePanel, DesignerView):
         self.upload.observe(self._safe(self._on_upload), names="value")
         self.save_button.on_click(self._safe(lambda _b: self.save()))
         self.compute_button.on_click(self._safe(lambda _b: self._request(force=True)))
-        self.quantity.observe(self._safe(lambda _c: self._draw_modes()), names="value")
+        self.quantity.observe(self._safe(lambda _c: self._suspend or self._draw_modes()), names="value")
         self.show_fan.observe(self._safe(lambda _c: self._request_fan()), names="value")
         self.units.observe(self._safe(self._on_units), names="value")
         self.material.observe(self._safe(self._on_material), names="value")
@@ -260,6 +264,7 @@ class BladeDesigner(FileMixin, ResponsePanel, DesignerView):
         if name in BUNDLED:
             self.load_blade(bundled(name), modulus=forms.file_modulus(bundled_text(BUNDLED[name]), ".toml"))
             return
+        self._loaded = None
         self._apply(forms.preset_fields(name))
         self._on_form(None)
         self._on_axis(None)
@@ -269,9 +274,12 @@ class BladeDesigner(FileMixin, ResponsePanel, DesignerView):
         """Show ``blade`` in the fields (nonuniform form) and compute.
 
         The table lists station weights W = m*g and area moments I = EI/E with E = ``modulus``
-        (in the blade's units; default: the modulus of the selected material), as the thesis does.
+        (in the blade's units; default: the modulus of the selected material), as the thesis does. What
+        the fields do not show (torsion and section properties, a pitch link, an outboard lag hinge, the
+        source) is kept while the table keeps the blade's stations (`mykl.app.forms.with_unshown`).
         """
         self._apply(forms.blade_fields(blade, self.material.value, self.modulus.value, modulus))
+        self._loaded = blade
         self._name = blade.name
         self._loaded_table = self.table.value
         self._on_form(None)
@@ -286,7 +294,8 @@ class BladeDesigner(FileMixin, ResponsePanel, DesignerView):
 
     # -------------------------------------------------------------- reading
     def _prepare(self) -> forms.Reading | None:
-        reading = forms.read(self.field_values(), name=self._blade_name())
+        reading = forms.read(self.field_values(), name=self._blade_name(), loaded=self._loaded,
+                             edited=self.table.value != self._loaded_table)
         self.notices = reading.notices
         if not reading.ok:
             self.problems = {}

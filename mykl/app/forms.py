@@ -30,6 +30,7 @@ from ..blade import MATERIALS_PSI, Blade, parse
 from ..checks import check_rpm
 from ..errors import InputError
 from ..options import DEFAULT_MODES
+from ..sections import SECTION_FIELDS
 from ..units import GRAVITY, LABELS, convert, mass_of_weight
 from .table import InputProblem, fmt, format_station_table, parse_station_table
 
@@ -238,6 +239,46 @@ def core_problem(exc: InputError, form: str) -> tuple[str, str]:
     return target, text
 
 
+def unshown(blade: Blade, edited: bool = False) -> dict[str, Any]:
+    """What ``blade`` holds that the fields do not show: its section properties (torsion, rotary inertia,
+    offsets: `mykl.sections.SECTION_FIELDS`), a finite pitch link, an outboard lag hinge, and (unless the
+    table was ``edited``) its source. Name -> value, only those it has."""
+    out = {key: getattr(blade, key) for key in SECTION_FIELDS if getattr(blade, key) is not None}
+    if math.isfinite(blade.pitch_link_stiffness):
+        out["pitch_link_stiffness"] = blade.pitch_link_stiffness
+    if blade.lag_hinge_offset is not None:
+        out["lag_hinge_offset"] = blade.lag_hinge_offset
+    if blade.source and not edited:
+        out["source"] = blade.source
+    return out
+
+
+def with_unshown(blade: Blade, loaded: Blade | None, form: str, edited: bool = False) -> tuple[Blade, str]:
+    """``blade`` (from the fields) with what the opened blade ``loaded`` holds beyond them (`unshown`), and a notice.
+
+    They belong to the loaded blade's stations: they are kept while the nonuniform table has the same
+    stations (count and radii, to the 10 digits a field holds), converted if the units were switched;
+    otherwise they are left out and the notice says so (nothing is dropped without a word).
+    """
+    kept = {} if loaded is None else unshown(loaded, edited)
+    names = ", ".join(k for k in kept if k != "source")
+    if not kept:
+        return blade, ""
+    ref = None
+    if form == "nonuniform" and loaded.n_stations == blade.n_stations:
+        try:
+            ref = loaded.to_units(blade.units)
+        except InputError:
+            ref = None
+    if ref is None or not np.allclose(ref.radius, blade.radius, rtol=1e-9, atol=0.0):
+        where = "the uniform form is chosen" if form == "uniform" else "the table now has other stations"
+        return blade, names and (f"The opened blade's {names} (which these fields do not show) belong to its "
+                                 f"{loaded.n_stations} stations; {where}, so they are left out of this analysis "
+                                 "and of Save and the downloads. Open the file again to use them.")
+    return blade.replace(**{k: getattr(ref, k) for k in kept}), names and (
+        f"Kept from the opened blade, though these fields do not show them: {names}.")
+
+
 def _in_range(value: float, check: Callable[[float], float]) -> float:
     """``value`` through a core check (its accepted range, `mykl.checks.LIMITS`), refusals as an InputProblem."""
     try:
@@ -269,7 +310,8 @@ def _analysis(values: Mapping[str, Any], get: _Collector, units: str) -> dict[st
     return {"modulus": modulus, "rpm": rpm, "e": e, "axis": axis, "pitch": pitch, "hardware": hardware}
 
 
-def read(values: Mapping[str, Any], name: str = "my blade") -> Reading:
+def read(values: Mapping[str, Any], name: str = "my blade", loaded: Blade | None = None,
+         edited: bool = False) -> Reading:
     """Check every field and build the blade; every field's first problem is reported at once.
 
     Parameters
@@ -278,6 +320,11 @@ def read(values: Mapping[str, Any], name: str = "my blade") -> Reading:
         Field name -> the text typed or the choice made (see the module docstring).
     name : str
         The blade's name (nonuniform form).
+    loaded : Blade, optional
+        The blade last opened: what it holds beyond the fields is kept while the table keeps its
+        stations (`with_unshown`, with a notice either way).
+    edited : bool
+        Whether the table differs from the one ``loaded`` filled in (its source is then not kept).
 
     Returns
     -------
@@ -302,9 +349,12 @@ def read(values: Mapping[str, Any], name: str = "my blade") -> Reading:
         blade = _make_blade(form, p, units, a["modulus"], root, a["e"], name)
         if a["hardware"]:
             blade = blade.replace(**a["hardware"])
+        blade, kept = with_unshown(blade, loaded, form, edited)
     except InputError as exc:
         target, text = core_problem(exc, form)
         return Reading(None, problems={target: text}, notices=notices, form=form)
+    if kept:
+        notices["table" if form == "nonuniform" else "form"] = kept
     solve_args = {"rpm": a["rpm"], "axis": a["axis"], "modes": int(values.get("modes", DEFAULT_MODES)),
                   "convention": values.get("convention", "default"), "pitch": a["pitch"]}
     return Reading(blade, solve_args, {}, notices, form)

@@ -47,6 +47,10 @@ def _css_name(key: str) -> str:
     return key.replace("_", "-")
 
 
+
+#: what the mode-shape plot shows of a bending result (a flap-lag-torsion result names its own)
+_BENDING = ("deflection", "slope", "moment", "shear")
+
 class DesignerView:
     """The widgets of the Blade Designer and how results and messages are shown."""
 
@@ -211,8 +215,7 @@ class DesignerView:
         self.results_box.add_class("mykl-results")
         self.mode_toggles = W.HBox([])
         self.mode_toggles.add_class("mykl-mode-select")
-        self.quantity = W.Dropdown(options=["deflection", "slope", "moment", "shear"], value="deflection",
-                                   layout=W.Layout(width="130px"))
+        self.quantity = W.Dropdown(options=_BENDING, value="deflection", layout=W.Layout(width="130px"))
         self.quantity.add_class("mykl-quantity")
         self.mode_plot = W.Image(format="png", layout=W.Layout(width="620px"))
         self.mode_plot.add_class("mykl-mode-plot")
@@ -342,6 +345,12 @@ class DesignerView:
             return
         from matplotlib.figure import Figure
 
+        quantities = list(getattr(res, "QUANTITIES", _BENDING))  # flap-lag-torsion shapes: flap, lag, twist
+        if list(self.quantity.options) != quantities:
+            with self._suspended():
+                keep = self.quantity.value if self.quantity.value in quantities else quantities[0]
+                self.quantity.options = quantities
+                self.quantity.value = keep
         fig = Figure(figsize=(7.0, 4.2))
         ax = fig.add_subplot()
         if self.shown_modes:
