@@ -182,6 +182,9 @@ def checked_stations(arrays: dict[str, np.ndarray]) -> tuple[dict[str, np.ndarra
 #: section arrays given are screened for finiteness only (their rules are `mykl.sections.check_sections`')
 _SCREENED = (("mass", "mass"), ("ei_flat", "ei"), ("ei_edge", "ei"), ("twist", "twist"))
 _FLOATS = (-sys.float_info.max, sys.float_info.max)
+_SCREENED_KEYS = [key for key, _ in _SCREENED]
+_RANGES = [(LIMITS[limit].low, LIMITS[limit].high) for _, limit in _SCREENED]
+_SEGMENT_LOW, _LENGTH_LOW, _RADIUS_HIGH = LIMITS["segment"].low, LIMITS["length"].low, LIMITS["radius"].high
 
 
 def _plain(arrays: dict[str, np.ndarray], steps: np.ndarray) -> bool:
@@ -194,15 +197,14 @@ def _plain(arrays: dict[str, np.ndarray], steps: np.ndarray) -> bool:
     """
     radius = arrays["radius"]
     r0, r1 = float(radius[0]), float(radius[-1])
-    if not (float(steps.min()) >= LIMITS["segment"].low * r1 and r0 >= 0.0 and r1 - r0 >= LIMITS["length"].low
-            and r1 <= LIMITS["radius"].high):
+    if not (float(np.minimum.reduce(steps)) >= _SEGMENT_LOW * r1 and r0 >= 0.0 and r1 - r0 >= _LENGTH_LOW
+            and r1 <= _RADIUS_HIGH):
         return False
-    keys = [key for key, _ in _SCREENED] + [key for key in SECTION_FIELDS if key in arrays]
-    table = np.array([arrays[key] for key in keys])  # (fields, stations)
+    sections = [key for key in SECTION_FIELDS if key in arrays]
+    table = np.array([arrays[key] for key in _SCREENED_KEYS] + [arrays[key] for key in sections])  # (fields, stations)
     body = table[:, 1:]
-    ranges = [(LIMITS[limit].low, LIMITS[limit].high) for _, limit in _SCREENED] + [_FLOATS] * (len(keys) - 4)
-    for (low, high), lo, hi, root in zip(ranges, body.min(axis=1).tolist(), body.max(axis=1).tolist(),
-                                         table[:, 0].tolist()):
+    for (low, high), lo, hi, root in zip(_RANGES + [_FLOATS] * len(sections), np.minimum.reduce(body, axis=1).tolist(),
+                                         np.maximum.reduce(body, axis=1).tolist(), table[:, 0].tolist()):
         if not (low <= lo and hi <= high and (root == 0.0 or low <= root <= high)):
             return False
     return True

@@ -231,6 +231,8 @@ def as_array(name: str, values: Any, n: int | None = None) -> np.ndarray:
     numbers, masked values, sets, iterators, nested lists and integers too large for a float are
     refused; finiteness and ranges are left to the caller.
     """
+    if type(values) is np.ndarray and values.ndim == 1 and values.dtype.kind in "iuf":
+        return values.astype(float)  # what the screens below make of it, without them (nothing there to refuse)
     raw = _screened(name, values)
     if raw.ndim == 0:
         if n is None:

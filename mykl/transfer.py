@@ -58,7 +58,7 @@ class Chain:
     fields: np.ndarray  # (n_seg, D, D) field matrices, tip segment first
     mass: np.ndarray  # (n_st,) inertia masses, tip first (thesis convention: tip mass 0)
     shift: np.ndarray  # (D,) Omega^2 on the edgewise shear rows: inertia m (w^2 + shift) * deflection
-    root_matrix: np.ndarray  # (d, D) root condition on the scaled state: root_matrix @ X_root = 0
+    root_springs: tuple[float, ...]  # scaled root spring of each direction (flatwise, edgewise; inf: clamped)
     root_free: tuple[int, ...]  # free degrees of freedom at the root (indices into force/disp)
     root_stiffness: np.ndarray  # (len(root_free),) scaled root spring on each free root dof
     dim: int
@@ -69,6 +69,16 @@ class Chain:
     rotary: np.ndarray | None = None
     rotary_centrifugal: np.ndarray | None = None
     omega2: float = 0.0  # Omega^2, rad^2/s^2
+
+    @cached_property
+    def root_matrix(self) -> np.ndarray:
+        """(d, D) root condition on the scaled state, ``root_matrix @ X_root = 0``: per direction ``Z = 0`` and
+        ``M = K theta`` (`mykl.root.root_condition` of its spring in `root_springs`; computed when first asked for)."""
+        q = len(self.root_springs)
+        matrix = np.zeros((2 * q, 4 * q))
+        for i, k in enumerate(self.root_springs):
+            matrix[2 * i:2 * i + 2, 4 * i:4 * i + 4] = root_condition(k)
+        return matrix
 
     @cached_property
     def k_clamped(self) -> np.ndarray:
@@ -153,8 +163,9 @@ def build(blade: Blade, rpm: float, axis: str = "flatwise", convention: str = "d
     if axis != "flatwise":
         shift[dim - 4] = Om**2  # the edgewise shear row: S (edgewise) or S_E (coupled)
     scale = state_scale(blade, float(tension.max(initial=0.0)), dim)
-    fields = scale[:, None] * fields / scale[None, :]
-    matrix, free, k_free = _root(blade, axis, scale)
+    fields *= scale[:, None]
+    fields /= scale[None, :]
+    springs, free, k_free = _root(blade, axis, scale)
     rotary = rotary_k = None
     if has_rotary_inertia(blade):
         M_rot, C_rot = rotary_blocks(blade, axis, pitch)
@@ -162,7 +173,7 @@ def build(blade: Blade, rpm: float, axis: str = "flatwise", convention: str = "d
         rotary, rotary_k = (M_rot * s_rot)[::-1].copy(), (C_rot * s_rot)[::-1].copy()
         if convention == "thesis":
             rotary[0] = rotary_k[0] = 0.0  # the tip station's inertia kept out, as its mass
-    return Chain(fields=fields, mass=mass, shift=shift, root_matrix=matrix,
+    return Chain(fields=fields, mass=mass, shift=shift, root_springs=springs,
                  root_free=free, root_stiffness=k_free, dim=dim, tension=tension, scale=scale,
                  rotary=rotary, rotary_centrifugal=rotary_k, omega2=Om**2)
 
@@ -181,7 +192,7 @@ def tensions(blade: Blade, Om2: float | np.ndarray) -> np.ndarray:
 
 def check_tension(blade: Blade, tension: np.ndarray, rpm: float, x_max: float) -> None:
     """Refuse a speed whose tension makes a segment's bending a boundary layer (``l sqrt(T/EI) > x_max``)."""
-    x_seg = float(np.max(blade.segment_lengths[::-1] * np.sqrt(tension / blade._softer_segment_ei)))
+    x_seg = float(np.maximum.reduce(blade.segment_lengths[::-1] * np.sqrt(tension / blade._softer_segment_ei)))
     if x_seg > x_max:
         raise InputError(
             f"rpm: at {rpm:g} RPM a segment is so strongly tensioned (l sqrt(T/EI) = {x_seg:.3g} > {x_max:g}) "
@@ -237,23 +248,22 @@ def _as_analysed(blade: Blade, axis: str) -> Blade:
     return outboard_part(blade, axis)
 
 
-def _root(blade: Blade, axis: str, scale: np.ndarray) -> tuple[np.ndarray, tuple[int, ...], np.ndarray]:
-    """Root condition rows on the scaled state, the free root dofs and their (scaled) springs.
+def _root(blade: Blade, axis: str, scale: np.ndarray) -> tuple[tuple[float, ...], tuple[int, ...], np.ndarray]:
+    """The scaled root spring of each direction, the free root dofs and their (scaled) springs.
 
-    Per direction: ``Z = 0`` and ``M = K theta`` (`mykl.root.root_condition`); an infinite spring
-    clamps the slope (no free dof), a finite one leaves it free with stiffness ``K``.
+    Per direction: ``Z = 0`` and ``M = K theta`` (`Chain.root_matrix`); an infinite spring clamps the slope
+    (no free dof), a finite one leaves it free with stiffness ``K``.
     """
     dirs = ("flatwise", "edgewise") if axis == "coupled" else (axis,)
-    matrix = np.zeros((2 * len(dirs), 4 * len(dirs)))
-    free, k_free = [], []
+    springs, free, k_free = [], [], []
     for q, direction in enumerate(dirs):
         k = root_spring(blade, direction)
         k_scaled = k * scale[4 * q + 1] / scale[4 * q + 2]  # M_s = scale_M M, theta_s = theta
-        matrix[2 * q:2 * q + 2, 4 * q:4 * q + 4] = root_condition(k_scaled)
+        springs.append(k_scaled)
         if not math.isinf(k):
             free.append(2 * q + 1)
             k_free.append(k_scaled)
-    return matrix, tuple(free), np.array(k_free)
+    return tuple(springs), tuple(free), np.array(k_free)
 
 
 def _apply_point(W: np.ndarray, m: float, w2: np.ndarray, shift: np.ndarray, dim: int,
