@@ -32,9 +32,25 @@ _DIRECTIONS = {2: (slice(0, 1), slice(1, 2)), 4: (slice(0, 3, 2), slice(1, 4, 2)
 
 def _gathered(element_dofs: np.ndarray, x: np.ndarray) -> np.ndarray:
     """Each segment's end unknowns ``x_e`` (..., n_seg, 2d, k) from ``x`` (..., n, k); an unknown the root
-    fixes (-1 in ``element_dofs``) reads as zero (the -1 picks the zero row appended to ``x``)."""
-    pad = np.zeros(x.shape[:-2] + (1, x.shape[-1]))
-    return np.concatenate([x, pad], axis=-2)[..., element_dofs, :]
+    fixes (-1 in ``element_dofs``) reads as zero.
+
+    The unknowns are numbered as `mykl.eigen._numbering` numbers them: the root station's free
+    displacements, then every displacement of every other station in order. The segments' outer ends
+    are therefore ``x`` itself from the root's unknowns on, each segment's inner end is the outer end
+    of the one inboard of it, and only the root station is gathered.
+    """
+    n_seg, two_d = element_dofs.shape
+    d = two_d // 2
+    lead, k = x.shape[:-2], x.shape[-1]
+    xe = np.empty(lead + (n_seg, two_d, k))
+    xe[..., d:, :] = x[..., x.shape[-2] - n_seg * d:, :].reshape(lead + (n_seg, d, k))
+    xe[..., 1:, :d, :] = xe[..., :-1, d:, :]
+    root = element_dofs[0, :d]
+    xe[..., 0, :d, :] = 0.0
+    if root.max() >= 0:
+        held = np.flatnonzero(root >= 0)
+        xe[..., 0, held, :] = x[..., root[held], :]
+    return xe
 
 
 def _deformations(elements: np.ndarray, element_dofs: np.ndarray, length: np.ndarray, x: np.ndarray):
@@ -128,15 +144,22 @@ def _segment_forces(elements: np.ndarray, tension: np.ndarray, length: np.ndarra
 def _assembled(system: LumpedSystem, f: np.ndarray, x: np.ndarray, omega2: float | np.ndarray) -> np.ndarray:
     """``K x`` (..., n, k) from the segments' end forces ``f`` (..., n_seg, 2d, k), the root springs and the
     station stiffness. Every unknown is the inner end of at most one segment and the outer end of at most
-    one, so each half of the ends is one fancy-indexed sum (the fixed unknowns collect in the dropped row)."""
+    one; with the numbering of `mykl.eigen._numbering` (see `_gathered`) the outer ends are every unknown
+    from the root's on, the inner ends of all but the root segment the same unknowns one station in, and
+    the root segment's inner end the root station's free unknowns."""
     dofs = system.element_dofs
-    d = dofs.shape[1] // 2
-    k = x.shape[-1]
-    out = np.zeros(x.shape[:-2] + (system.n + 1, k))
-    ends = f.shape[:-3] + (dofs.shape[0] * d, k)
-    out[..., dofs[:, :d].ravel(), :] = f[..., :d, :].reshape(ends)
-    out[..., dofs[:, d:].ravel(), :] += f[..., d:, :].reshape(ends)
-    Kx = out[..., :-1, :]
+    n_seg, two_d = dofs.shape
+    d = two_d // 2
+    lead, k = x.shape[:-2], x.shape[-1]
+    Kx = np.empty(x.shape)
+    r = x.shape[-2] - n_seg * d
+    ends = Kx[..., r:, :].reshape(lead + (n_seg, d, k))  # a view of Kx
+    ends[...] = f[..., d:, :]
+    ends[..., :-1, :, :] += f[..., 1:, :d, :]
+    if r:
+        root = dofs[0, :d]
+        held = np.flatnonzero(root >= 0)
+        Kx[..., root[held], :] = f[..., 0, held, :]
     if system.point_stiffness:
         Kx = Kx + system.spring[:, None] * x + system.station_product(x, omega2)
     return Kx
