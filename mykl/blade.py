@@ -320,13 +320,13 @@ class Blade:
         segments = check_count("segments", segments, what="a number of segments")
         root_radius = check_range("root_radius", root_radius, "radius", "a radius")
         twist = check_angle("twist", twist)
-        fraction = np.arange(segments + 1) * (1.0 / segments)  # np.linspace(0, 1, segments + 1), bit for bit
+        fraction = np.arange(segments + 1, dtype=float)
+        fraction *= 1.0 / segments  # np.linspace(0, 1, segments + 1), bit for bit
         fraction[-1] = 1.0
         radius = root_radius + length * fraction
         dm = mass_per_length * length / segments
         mass = np.full(segments + 1, dm)
         mass[0] = mass[-1] = dm / 2
-        ei_e = ei_flat if ei_edge is None else ei_edge
         for key, value, per in (("gj", gj, False), ("flap_inertia", flap_inertia, True),
                                 ("lag_inertia", lag_inertia, True), ("cg_offset", cg_offset, False),
                                 ("tension_radius", tension_radius, False)):
@@ -334,7 +334,8 @@ class Blade:
                 kwargs[key] = np.full(segments + 1, check_finite(key, value)) * (mass / mass_per_length if per else 1.0)
         try:
             return cls(radius=radius, mass=mass, ei_flat=np.full(segments + 1, float(ei_flat)),
-                       ei_edge=np.full(segments + 1, float(ei_e)), root=root, units=units,
+                       ei_edge=None if ei_edge is None else np.full(segments + 1, float(ei_edge)),  # None: ei_flat's
+                       root=root, units=units,
                        twist=None if twist == 0.0 and math.copysign(1.0, twist) > 0 else  # None: zeros
                        twist * (radius - root_radius) / length,
                        name=(name or f"uniform {root} blade, {segments} segments") if isinstance(name, str) else name,
