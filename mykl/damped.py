@@ -25,9 +25,12 @@ system
 is a standard eigenproblem of size ``2 n_a + n_c`` (``n_a`` moving mass coordinates, ``n_c`` = 1
 with a damper on a massless root rotation, else 0; a damped rotation with inertia is simply a
 massive unknown with damping, ``C_aa``), solved completely by LAPACK (``numpy.linalg.eig``): every
-root of the lumped model is returned, with nothing to bracket or track. Oscillatory modes come in
-conjugate pairs (the one with ``Im s > 0`` is kept); a damper on a massless rotation adds one real
-root (its relaxation).
+root of the lumped model is returned, with nothing to bracket or track. A damper too weak to resolve beside
+the modes (its relaxation rate ``K / C`` above `WEAK_DAMPER` times their highest frequency: its rate would
+swamp their roots in LAPACK's rounding) is left out of that eigenproblem; its relaxation root is
+``-x^T K x / x^T C x`` and its small effect on the modes is restored by the polishing step on the full
+pencil. Oscillatory modes come in conjugate pairs (the one with ``Im s > 0`` is kept); a damper on a
+massless rotation adds one real root (its relaxation).
 
 With a loss factor the roots are no longer conjugate pairs: each mode's ``s`` with ``Im s > 0``
 is kept; its mirror ``-conj``-like partner with ``Im s < 0`` and ``Re s > 0`` is the well-known
@@ -237,10 +240,21 @@ def _roots(K: np.ndarray, M: np.ndarray, c: np.ndarray) -> tuple[np.ndarray, np.
     p, q = np.flatnonzero(moving), np.flatnonzero(~moving)
     C_q = (V[:, q].T * c) @ V[:, q]
     nu, W = np.linalg.eigh(C_q)
-    damped = nu > 1e-12 * max(float(np.max(c)), 0.0) if q.size else np.zeros(0, dtype=bool)
-    T = np.hstack([V[:, p], V[:, q] @ W[:, damped], V[:, q] @ W[:, ~damped]])  # columns: p, r, u
-    n_p, n_r = p.size, int(np.count_nonzero(damped))
-    Kz = _condensed(T.T @ K @ T, np.arange(n_p + n_r))
+    damped = nu > 1e-12 * max(float(np.max(c, initial=0.0)), 0.0) if q.size else np.zeros(0, dtype=bool)
+
+    def split(damped):  # columns of T: p, r (damped massless), u (free massless); K on p and r
+        T = np.hstack([V[:, p], V[:, q] @ W[:, damped], V[:, q] @ W[:, ~damped]])
+        n_r = int(np.count_nonzero(damped))
+        return T, n_r, _condensed(T.T @ K @ T, np.arange(p.size + n_r))
+
+    n_p = p.size
+    T, n_r, Kz = split(damped)
+    weak = _weak(Kz, mu[p], nu[damped], n_p)
+    relax = np.zeros(0, dtype=complex), np.zeros((K.shape[0], 0))
+    if weak.any():  # left out of the eigenproblem: their relaxation apart, their effect restored by `_refine`
+        relax = _fast_relaxation(K, c, V[:, q] @ W[:, np.flatnonzero(damped)[weak]], V[:, q] @ W[:, ~damped])
+        damped[np.flatnonzero(damped)[weak]] = False
+        T, n_r, Kz = split(damped)
     Cz = (T[:, :n_p + n_r].T * c) @ T[:, :n_p + n_r]
     pp, rr = slice(0, n_p), slice(n_p, n_p + n_r)
     G_r = -np.hstack([Kz[rr, pp], Cz[rr, pp], Kz[rr, rr]]) / nu[damped][:, None]
@@ -251,7 +265,47 @@ def _roots(K: np.ndarray, M: np.ndarray, c: np.ndarray) -> tuple[np.ndarray, np.
     full = T.T @ K @ T
     u = slice(n_p + n_r, None)
     y_u = -np.linalg.solve(full[u, u], full[u, :n_p + n_r] @ y)
-    return s, T @ np.vstack([y, y_u])
+    return np.concatenate([s, relax[0]]), np.hstack([T @ np.vstack([y, y_u]), relax[1]])
+
+
+#: a damper on a massless rotation whose relaxation rate ``K / C`` exceeds this many times the highest frequency
+#: of the moving unknowns is too weak to resolve in one eigenproblem with them (`_weak`)
+WEAK_DAMPER = 1e6
+
+
+def _weak(Kz: np.ndarray, mu: np.ndarray, nu: np.ndarray, n_p: int) -> np.ndarray:
+    """Which damped massless directions (dampers ``nu``) relax faster than `WEAK_DAMPER` times the highest
+    frequency of the moving ones (bool mask).
+
+    Such a damper puts the rate ``K_rr / nu`` into the first-order matrix beside frequencies of order
+    ``sqrt(K / mu)``: LAPACK's absolute error, the rounding times the largest root, then swamps the low roots (it
+    reports a tiny damper's slow modes as unstable, or meets an overflow). Left out of the eigenproblem (its
+    direction condensed as undamped), its effect on every mode, of relative order ``w / rate`` or smaller, is
+    restored by `_refine` on the full pencil, and its own relaxation root by `_fast_relaxation`. The highest
+    frequency is bounded above by Gershgorin's circles of the mass-scaled stiffness.
+    """
+    if nu.size == 0:
+        return np.zeros(0, dtype=bool)
+    scale = 1.0 / np.sqrt(mu)
+    top = math.sqrt(float(np.max(np.abs(Kz[:n_p, :n_p]) * np.outer(scale, scale) @ np.ones(n_p), initial=0.0)))
+    with np.errstate(over="ignore"):  # a rate beyond floating point is infinitely fast: weak
+        rate = np.abs(np.diag(Kz)[n_p:]) / nu
+    return rate > WEAK_DAMPER * top
+
+
+def _fast_relaxation(K: np.ndarray, c: np.ndarray, fast: np.ndarray, free: np.ndarray
+                     ) -> tuple[np.ndarray, np.ndarray]:
+    """The relaxation roots ``s = -x^T K x / x^T C x`` (and vectors ``x``) of the weak dampers' directions ``fast``
+    (columns), the moving unknowns held (their inertia is infinite at such a rate) and the free massless
+    directions ``free`` in static equilibrium."""
+    roots, vectors = [], []
+    for k in range(fast.shape[1]):
+        v = fast[:, k]
+        x = v - free @ np.linalg.solve(free.T @ K @ free, free.T @ K @ v) if free.shape[1] else v
+        with np.errstate(over="ignore"):  # beyond floating point: -inf, the limit of a vanishing damper
+            roots.append(-(x @ K @ x) / (x @ (c * x)))
+        vectors.append(x)
+    return np.array(roots, dtype=complex), np.array(vectors).T.reshape(K.shape[0], -1)
 
 
 def _refine(K: np.ndarray, M: np.ndarray, c: np.ndarray, roots: np.ndarray, x: np.ndarray,
@@ -271,8 +325,14 @@ def _refine(K: np.ndarray, M: np.ndarray, c: np.ndarray, roots: np.ndarray, x: n
             y = np.linalg.solve(s * s * M + s * C + K, (2 * s * M + C) @ x[:, k])
         except np.linalg.LinAlgError:  # s exactly a root: nothing to polish
             continue
-        y /= np.linalg.norm(y)
+        with np.errstate(over="ignore"):
+            norm = np.linalg.norm(y)
+        if not 0 < norm < math.inf:  # the step leaves floating point (a damper beyond it): keep the root
+            continue
+        y /= norm
         candidates = np.roots([y @ M @ y, y @ C @ y, y @ K @ y])
+        if candidates.size == 0:  # a vector without mass or damping (a locked rotation): nothing to polish
+            continue
         roots[k] = candidates[np.argmin(np.abs(candidates - s))]
         x[:, k] = y
     return roots, x

@@ -151,3 +151,31 @@ def test_relaxation_roots_are_where_the_real_pencil_is_singular():
         lo, hi = s * (1 + 1e-6), s * (1 - 1e-6)
         assert det_sign(lo) * det_sign(hi) < 0
         assert brentq(det_sign, lo, hi, xtol=1e-15, rtol=1e-15) == pytest.approx(s, rel=1e-8)
+
+
+@pytest.mark.parametrize("damper", [1e-9, 1e-30, 1e-300])
+def test_a_tiny_lag_damper_leaves_the_undamped_modes_and_relaxes_at_k_over_c(damper):
+    """A damper far too weak to matter (its relaxation rate K/C some 1e17 times the lag frequency and more) gives
+    the undamped roots of `mykl.solve`, no mode unstable beyond rounding, and the relaxation root -K/C, which
+    scales as 1/C from that of a small damper (1e-3, solved in one eigenproblem with the modes). It used to give
+    damping ratios of +-0.1 (a reported instability) at 1e-9 and a LinAlgError below."""
+    h3 = mykl.h3()
+    d = damped_modes(h3.replace(lag_damper=damper), 203)
+    w = mykl.solve(h3, 203, "edgewise", modes=6, method="transfer").omega
+    np.testing.assert_allclose(d.frequency[:6], w, rtol=1e-9)
+    assert np.all(np.abs(d.damping_ratio) < 1e-10)
+    small = damped_modes(h3.replace(lag_damper=1e-3), 203).relaxation
+    with np.errstate(over="ignore"):
+        expected = small * (1e-3 / damper)
+    np.testing.assert_allclose(d.relaxation, expected, rtol=1e-9)
+
+
+def test_a_huge_lag_damper_locks_the_lag_hinge():
+    """C -> infinity: the lag rotation cannot move, so the modes are those of the blade on an infinitely stiff lag
+    spring (`mykl.solve`), undamped; it used to end in a ValueError inside the root polishing."""
+    h3 = mykl.h3()
+    locked = mykl.solve(h3.replace(lag_spring=1e20), 203, "edgewise", modes=4, method="transfer").omega
+    for damper in (1e100, 1e300):
+        d = damped_modes(h3.replace(lag_damper=damper), 203)
+        np.testing.assert_allclose(d.frequency[:4], locked, rtol=1e-9)
+        assert np.all(np.abs(d.damping_ratio[:4]) < 1e-10)
