@@ -40,9 +40,11 @@ import numpy as np
 from .blade import Blade, resolve
 from .checks import (
     as_complex_array,
+    check_angle,
     check_choice,
     check_count,
     check_finite,
+    check_nonnegative,
     check_positive,
     rad_s_to_cpm,
     rpm_to_rad_s,
@@ -151,6 +153,29 @@ def _inflow(inflow: Any) -> np.ndarray:
     return coeffs
 
 
+def _degree(coeffs: np.ndarray) -> int:
+    """The highest harmonic of the inflow ``lambda(psi)`` (its last nonzero coefficient; 0 for a constant)."""
+    nonzero = np.flatnonzero(coeffs)
+    return int(nonzero[-1]) if nonzero.size else 0
+
+
+def _check_samples(samples: Any, harmonics: int, inflow_degree: int) -> int:
+    """``samples`` azimuths that resolve harmonics 0..``harmonics`` of the loads exactly, or an InputError.
+
+    The loads are trigonometric polynomials in ``psi``: with the inflow's highest harmonic ``L``, ``theta U_T^2``
+    reaches 3/rev, ``U_P U_T`` ``L + 1``, ``theta U_P U_T`` ``L + 2`` and ``U_P^2`` ``2 L``. An FFT of ``N``
+    samples gives harmonic ``n`` exactly when no harmonic up to that degree ``D`` aliases onto it: ``N > n + D``.
+    """
+    n = check_count("samples", samples, what="a number of azimuths")
+    degree = max(3, inflow_degree + 2, 2 * inflow_degree)
+    need = max(2 * harmonics, harmonics + degree)
+    if n <= need:
+        raise InputError(f"samples: {shown(samples)} azimuths alias the loads' harmonics (up to {degree}/rev with this "
+                         f"inflow) onto the harmonics 0..{harmonics} asked for; give an integer > {need}",
+                         field="samples", value=samples)
+    return n
+
+
 def blade_element(blade: Blade | str, rpm: float | None = None, *, chord: float, density: float | None = None,
                   lift_slope: float = 5.73, drag: float = 0.01, theta0: float = 8.0, twist: float = 0.0,
                   theta1c: float = 0.0, theta1s: float = 0.0, inflow: float | Sequence[complex] = 0.05,
@@ -177,15 +202,16 @@ def blade_element(blade: Blade | str, rpm: float | None = None, *, chord: float,
     harmonics : int
         Highest harmonic returned (0..harmonics).
     samples : int
-        Azimuths sampled for the FFT (more than twice ``harmonics``).
+        Azimuths sampled for the FFT: more than twice ``harmonics``, and more than ``harmonics`` plus the loads'
+        highest harmonic (3/rev, or more with inflow harmonics: ``_check_samples``), so that none aliases.
     """
     blade = resolve(blade)
     om = rpm_to_rad_s(speed_of(blade, rpm))
     c = check_positive("chord", chord)
     rho = AIR_DENSITY[blade.units] if density is None else check_positive("density", density)
-    a = check_finite("lift_slope", lift_slope)
-    cd = check_finite("drag", drag)
-    th = {k: math.radians(check_finite(k, v)) for k, v in
+    a = check_nonnegative("lift_slope", lift_slope)
+    cd = check_nonnegative("drag", drag)
+    th = {k: math.radians(check_angle(k, v, "twist" if k == "twist" else "pitch")) for k, v in
           (("theta0", theta0), ("twist", twist), ("theta1c", theta1c), ("theta1s", theta1s))}
     mu = check_finite("advance_ratio", advance_ratio)
     if not 0 <= mu <= 0.5:
@@ -195,9 +221,7 @@ def blade_element(blade: Blade | str, rpm: float | None = None, *, chord: float,
     if isinstance(harmonics, bool) or not isinstance(harmonics, (int, np.integer)) or harmonics < 0:
         raise InputError(f"harmonics: {shown(harmonics)} is not a harmonic number >= 0", field="harmonics",
                          value=harmonics)
-    if check_count("samples", samples, what="a number of azimuths") <= 2 * harmonics:
-        raise InputError(f"samples: {shown(samples)}; give an integer > 2 x harmonics", field="samples",
-                         value=samples)
+    _check_samples(samples, harmonics, _degree(lam))
     R = blade.tip_radius
     psi = 2 * math.pi * np.arange(samples) / samples
     lam_psi = np.real(np.exp(1j * np.outer(psi, np.arange(lam.size))) @ lam)  # (samples,)
@@ -223,5 +247,10 @@ def blade_element(blade: Blade | str, rpm: float | None = None, *, chord: float,
         out[0] = coef[0].real
         return out
 
-    return Airloads(blade=blade, rpm=rad_s_to_cpm(om), flatwise=readonly(spectrum(lumped(blade, lift))),
-                    edgewise=readonly(spectrum(lumped(blade, inplane))))
+    with np.errstate(over="ignore", invalid="ignore"):  # loads beyond floating point are refused below
+        flatwise, edgewise = spectrum(lumped(blade, lift)), spectrum(lumped(blade, inplane))
+    if not (np.all(np.isfinite(flatwise)) and np.all(np.isfinite(edgewise))):
+        name, value = ("chord", chord) if density is None else ("density", density)
+        raise InputError(f"{name}: the loads of chord {c:g} and density {rho:g} overflow floating point; check their "
+                         "units (the blade's length and mass per length^3)", field=name, value=value)
+    return Airloads(blade=blade, rpm=rad_s_to_cpm(om), flatwise=readonly(flatwise), edgewise=readonly(edgewise))

@@ -392,6 +392,14 @@ def check_positive(name: str, value: Any) -> float:
     return v
 
 
+def check_nonnegative(name: str, value: Any) -> float:
+    """A finite number >= 0 as a float, or an InputError naming ``name``."""
+    v = check_finite(name, value)
+    if v < 0:
+        raise InputError(f"{name}: {shown(value)} must be a finite number >= 0", field=name, value=value)
+    return v
+
+
 def check_modes(modes: Any) -> int:
     """A number of modes as an int from 1 to ``LIMITS["modes"].high``, or an InputError naming ``modes``."""
     return check_count("modes", modes, what="a number of modes")

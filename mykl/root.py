@@ -45,7 +45,7 @@ from typing import Any
 
 import numpy as np
 
-from .checks import check_choice, check_finite, check_rpm, rpm_to_rad_s
+from .checks import check_choice, check_finite, check_nonnegative, check_rpm, rpm_to_rad_s
 from .errors import InputError, shown
 
 #: the spring field of each uncoupled axis
@@ -57,10 +57,12 @@ def _nonnegative(name: str, value: Any, allow_inf: bool) -> float:
     if allow_inf and isinstance(value, (int, float, np.floating)) and not isinstance(value, bool) \
             and value == math.inf:
         return math.inf
+    if not allow_inf:
+        return check_nonnegative(name, value)
     v = check_finite(name, value)
     if v < 0:
-        what = "a number >= 0 (math.inf for a rigid clamp)" if allow_inf else "a finite number >= 0"
-        raise InputError(f"{name}: {shown(value)} must be {what}", field=name, value=value)
+        raise InputError(f"{name}: {shown(value)} must be a number >= 0 (math.inf for a rigid clamp)", field=name,
+                         value=value)
     return v
 
 
