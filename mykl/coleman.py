@@ -55,8 +55,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from .blade import Blade, resolve
-from .checks import as_array, check_count, check_finite, check_positive, rpm_to_rad_s
+from .checks import as_array, check_count, check_nonnegative, check_positive, rpm_to_rad_s
 from .errors import InputError, shown
+from .plotting import axes_pair
 from .response import readonly
 from .root import hinge_moments, rigid_inertia, root_damper
 from .units import label
@@ -108,10 +109,7 @@ class Coleman:
             why="the multiblade model needs three or more: a 2-bladed rotor has periodic coefficients"))
         for name in ("lag_inertia", "lag_moment", "blade_mass"):
             check_positive(name, getattr(self, name))
-        if check_finite("lag_damper", self.lag_damper) < 0:
-            raise InputError(f"lag_damper: {shown(self.lag_damper)} must be >= 0", field="lag_damper",
-                             value=self.lag_damper)
-        object.__setattr__(self, "lag_damper", float(self.lag_damper))
+        object.__setattr__(self, "lag_damper", check_nonnegative("lag_damper", self.lag_damper))
         for name, positive in (("hub_mass", True), ("hub_stiffness", True), ("hub_damping", False)):
             pair = _pair(name, getattr(self, name))
             for v in pair:
@@ -264,15 +262,7 @@ class GroundResonance:
 
     def plot(self, axes=None):
         """Fixed-frame frequencies (top) and growth rates (bottom) against rotor speed; returns the two axes."""
-        import matplotlib.pyplot as plt
-        from matplotlib.axes import Axes
-
-        if axes is None:
-            _, axes = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
-        elif not (isinstance(axes, Sequence | np.ndarray) and np.ndim(axes) == 1 and len(axes) == 2
-                  and all(isinstance(a, Axes) for a in axes)):
-            raise InputError(f"axes: {shown(axes)[:60]} is not a pair of matplotlib Axes (frequency, growth rate)",
-                             field="axes", value=axes)
+        axes = axes_pair(axes, "frequency, growth rate", (7, 6))
         top, bottom = axes
         s = self.eigenvalues
         up = s.imag > 0

@@ -5,6 +5,8 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
+import numpy as np
+
 from .checks import check_choice, check_mode_numbers
 from .errors import InputError, shown
 from .units import label, quantity_label
@@ -27,6 +29,23 @@ def axes_of(ax: Any, figsize: tuple[float, float] | None = None) -> Any:
         raise InputError(f"ax: {shown(ax)[:60]} is not a matplotlib Axes; give one (e.g. plt.subplots()[1]) or "
                          "leave it out for a new figure", field="ax", value=ax)
     return ax
+
+
+def axes_pair(axes: Any, what: str, figsize: tuple[float, float]) -> Any:
+    """Two matplotlib axes, top and bottom: ``axes`` itself, a new figure's (sharing x) when None, else an InputError.
+
+    ``what`` names the two panels in the message ("frequency, growth rate").
+    """
+    import matplotlib.pyplot as plt
+    from matplotlib.axes import Axes
+
+    if axes is None:
+        return plt.subplots(2, 1, figsize=figsize, sharex=True)[1]
+    if not (isinstance(axes, Sequence | np.ndarray) and np.ndim(axes) == 1 and len(axes) == 2
+            and all(isinstance(a, Axes) for a in axes)):
+        raise InputError(f"axes: {shown(axes)[:60]} is not a pair of matplotlib Axes ({what}); give two (e.g. "
+                         "plt.subplots(2, 1)[1]) or leave it out for a new figure", field="axes", value=axes)
+    return axes
 
 
 _QUANTITIES = {"deflection": "deflection", "slope": "slope", "moment": "bending moment", "shear": "shear"}

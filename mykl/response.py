@@ -114,6 +114,9 @@ def _solve(blade: Any, rpm: Any, load: Any, harmonic: Any, axis: str, damping: A
     part = force[chain.first:][::-1]
     result = states(chain, w, part.reshape(part.shape[0], -1), "harmonic" if omega is None else "omega")
     result = _with_hub(result, blade, force, chain.first)
+    if not np.all(np.isfinite(result)):
+        raise InputError(f"load: the response to loads as large as {np.abs(force).max():g} overflows floating point; "
+                         "scale the loads down (the response is linear in them)", field="load", value=load)
     return blade, rpm, w, force, result, chain
 
 
@@ -349,6 +352,9 @@ def sweep(blade: Blade | str, rpm: float | None, load: Sequence[complex] | np.nd
     if harmonics is None and omega is None:
         raise InputError("harmonics: give the frequencies to sweep (harmonics per rev, or omega in rad/s)",
                          field="harmonics")
+    if harmonics is not None and omega is not None:
+        raise InputError("omega: give the frequencies once, as harmonics (per rev) or as omega (rad/s), not both",
+                         field="omega", value=omega)
     blade, rpm, w, _, result, _ = _solve(blade, rpm, load, harmonics, axis, damping, omega, pitch)
     return Sweep(blade=blade, rpm=rpm, axis=axis, omega=readonly(w),
                  tip=readonly(_quantity(result[:, -1], "deflection")),

@@ -178,7 +178,11 @@ def _root_unknowns(B: np.ndarray, Q: np.ndarray, p: np.ndarray, w: np.ndarray, f
     with np.errstate(all="ignore"):
         finite = np.all(np.isfinite(G), axis=(1, 2))
         sv = np.linalg.svd(np.where(finite[:, None, None], G, 0.0), compute_uv=False)
-    bad = ~finite | (sv[:, -1] <= 1e3 * np.finfo(float).eps * sv[:, 0])
+    if not np.all(finite):
+        at = float(w[np.flatnonzero(~finite)[0]])
+        raise InputError(f"{field}: the excitation at {at:g} rad/s is beyond floating point (the inertia forces "
+                         "m w^2 Z of the transfer chain overflow); give a lower frequency", field=field, value=at)
+    bad = sv[:, -1] <= 1e3 * np.finfo(float).eps * sv[:, 0]
     if np.any(bad):
         at = float(w[np.flatnonzero(bad)[0]])
         raise InputError(f"{field}: the excitation at {at:g} rad/s is a natural frequency of the undamped blade "
@@ -214,7 +218,8 @@ def states(setup: Setup, w: np.ndarray, force: np.ndarray, field: str = "harmoni
         (``field``) where a frequency is a natural frequency of the undamped blade.
     """
     D, N = setup.dim, w.size
-    w2 = w**2
+    with np.errstate(over="ignore"):  # a frequency beyond floating point is refused by `_root_unknowns`
+        w2 = w**2
     f = force * setup.chain.scale[0]
     tip = _LAYOUT[D]["tip"]
     d = len(tip)

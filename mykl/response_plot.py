@@ -8,6 +8,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .checks import check_choice
+from .plotting import axes_of, axes_pair
 from .units import label, quantity_label
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -21,12 +22,8 @@ _COUPLED_NAMES = {"deflection": ("flatwise Z", "edgewise X"), "slope": ("flatwis
 
 def plot_response(response: Response, quantity: str = "deflection", axes=None):
     """Amplitude (top) and phase (bottom, degrees) of ``quantity`` along the span; returns the two axes."""
-    import matplotlib.pyplot as plt
-
     check_choice("quantity", quantity, _QUANTITIES)
-    if axes is None:
-        _, axes = plt.subplots(2, 1, figsize=(7, 5), sharex=True)
-    top, bottom = axes
+    top, bottom = axes = axes_pair(axes, "amplitude, phase", (7, 5))
     value = getattr(response, quantity)
     r = response.radius
     coupled = value.ndim == 2
@@ -52,10 +49,7 @@ def plot_response(response: Response, quantity: str = "deflection", axes=None):
 
 def plot_sweep(sweep: Sweep, ax=None):
     """Tip amplitude against excitation frequency (per rev when rotating), log scale; returns the axes."""
-    import matplotlib.pyplot as plt
-
-    if ax is None:
-        _, ax = plt.subplots(figsize=(7, 4))
+    ax = axes_of(ax, (7, 4))
     rotating = sweep.rpm > 0
     x = sweep.per_rev if rotating else sweep.omega
     if sweep.tip.ndim == 2:  # coupled: one line per direction

@@ -311,3 +311,29 @@ def test_blade_element_inflow_harmonics_reach_five_per_rev():
     with pytest.raises(mykl.InputError) as exc:
         airloads.blade_element(blade, 203, chord=-1.0)
     assert exc.value.field == "chord"
+
+
+def test_blade_element_samples_resolve_every_harmonic_asked_for_without_aliasing():
+    """The loads are trigonometric polynomials in psi of degree D = max(3, L + 2, 2 L) (L the inflow's highest
+    harmonic), so N > H + D samples give harmonics 0..H exactly: the fewest accepted equal a dense FFT to
+    rounding; fewer are refused (they used to be accepted whenever N > 2 H, and aliased)."""
+    blade = mykl.h3()
+    for inflow, harmonics in ((0.05, 1), ([0.05, 0.0, 0.01j], 5), ([0.05, 0.0, 0.0, 0.0, 0.004], 5)):
+        degree = max(3, len(np.atleast_1d(inflow)) + 1, 2 * (len(np.atleast_1d(inflow)) - 1))
+        fewest = max(2 * harmonics, harmonics + degree) + 1
+        kw = dict(chord=18.0, inflow=inflow, advance_ratio=0.3, theta1s=-3.0, harmonics=harmonics)
+        dense = airloads.blade_element(blade, 203, samples=512, **kw)
+        sparse = airloads.blade_element(blade, 203, samples=fewest, **kw)
+        scale = np.abs(dense.flatwise).max()
+        np.testing.assert_allclose(sparse.flatwise, dense.flatwise, rtol=0, atol=1e-12 * scale)
+        np.testing.assert_allclose(sparse.edgewise, dense.edgewise, rtol=0, atol=1e-12 * np.abs(dense.edgewise).max())
+        with pytest.raises(mykl.InputError) as exc:
+            airloads.blade_element(blade, 203, samples=fewest - 1, **kw)
+        assert exc.value.field == "samples" and str(fewest - 1) in str(exc.value)
+
+
+def test_a_frequency_beyond_floating_point_is_refused_as_such_not_as_a_resonance():
+    with pytest.raises(mykl.InputError) as exc:
+        respond(mykl.h3(), 203, np.ones(21), harmonic=1e300)
+    assert exc.value.field == "harmonic" and "floating point" in str(exc.value)
+    assert "natural frequency" not in str(exc.value)
