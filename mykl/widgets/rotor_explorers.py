@@ -122,7 +122,7 @@ class HubLoadsExplorer(Explorer):
         inflow = [0.05] + [0.01 / k for k in range(1, self.top + 1)]  # a decaying inflow spectrum (teaching)
         loads = airloads.blade_element(self.blade, self.rpm, chord=self.chord, advance_ratio=float(self.mu.value),
                                        theta1s=float(self.theta1s.value), inflow=inflow, harmonics=self.top,
-                                       samples=64)
+                                       samples=max(64, 3 * self.top + 1))  # no aliasing (airloads)
         self.responses = [respond(self.blade, self.rpm, loads.harmonic(n), harmonic=n, damping=0.02)
                           for n in range(self.top + 1)]
         self.root_loads = RootLoads.from_responses(self.responses)
