@@ -105,3 +105,22 @@ def test_a_preset_forgets_the_opened_blade(tmp_path):
     app.load_preset("uniform")
     app.load_preset("h3")
     assert app.blade.gj is None and _text(app, "table") == ""
+
+
+def test_the_torsion_axis_solves_an_opened_torsion_blade_with_the_pitch(tmp_path):
+    blade = _blade("torsion").replace(twist=np.linspace(0.0, -8.0, mykl.h3().n_stations))
+    app = _opened(blade, tmp_path)
+    app.set(axis="torsion", pitch="10")
+    assert not app.pitch.disabled  # torsion's propeller moment takes the pitch
+    ref = mykl.solve(blade, 203.0, "torsion", modes=5, pitch=10.0)
+    np.testing.assert_allclose(app.result.cpm, ref.cpm, rtol=1e-9)
+    assert not np.allclose(ref.cpm, mykl.solve(blade, 203.0, "torsion", modes=5).cpm, rtol=1e-6)  # it matters
+    assert list(app.quantity.options) == ["twist", "torque"] and app.last_exception is None
+
+
+def test_the_torsion_axis_of_a_blade_without_torsion_says_how_to_get_one(tmp_path):
+    app = BladeDesigner(background=False, fan=False, workdir=tmp_path)
+    app.set(axis="torsion")
+    text = _text(app, "axis")
+    assert "no torsion properties" in text and "open a blade file" in text
+    assert app.result.axis == "flatwise"  # the previous result stays, marked stale

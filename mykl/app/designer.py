@@ -2,14 +2,14 @@
 
 Inputs
     material (the thesis's four, `mykl.blade.MATERIALS_PSI`, or a custom modulus E), number of
-    modes, root (hinged / hingeless), axis (flatwise / edgewise / coupled), blade form (uniform:
+    modes, root (hinged / hingeless), axis (flatwise / edgewise / coupled / torsion), blade form (uniform:
     length, total weight or mass per length, I; nonuniform: an editable station table), presets
     (the bundled H-3 and H-3R blades, the thesis's uniform validation beam), a blade file
     (TOML/CSV) to open (what it holds beyond the fields, such as torsion and section properties, a
     pitch link or an outboard lag hinge, is kept, and named, while the table keeps its stations; a
-    flap-lag-torsion blade's coupled axis is then solved as such), saving and downloads, rotor
-    speed (RPM), hinge offset e, units
-    (inch-pound or SI), model convention and collective pitch (coupled).
+    flap-lag-torsion blade's coupled axis is then solved as such, and its torsion axis offered),
+    saving and downloads, rotor speed (RPM), hinge offset e, units (inch-pound or SI), model
+    convention and collective pitch (coupled and torsion).
 Outputs
     centrifugal force at the root (thesis Eq. 24), each natural frequency in cpm, Hz and per
     rev, the mode-shape plot and a fan plot (`mykl.fan`) around the chosen speed; a forced-response
@@ -234,7 +234,7 @@ class BladeDesigner(FileMixin, ResponsePanel, DesignerView):
             self._on_input(change)
 
     def _on_axis(self, change: Any) -> None:
-        self.pitch.disabled = self.axis.value != "coupled"
+        self.pitch.disabled = self.axis.value not in forms.PITCHED
         if change is not None:
             self._on_input(change)
 

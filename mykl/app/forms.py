@@ -63,6 +63,9 @@ _QUANTITY = {"modulus": "modulus", "hinge_offset": "length", "length": "length",
              "i_edge": "inertia", "flap_spring": "spring", "lag_spring": "spring", "lag_damper": "damper",
              "load_amplitude": "force_per_length"}
 
+#: the axes whose analysis takes the collective pitch (the coupled bending, and torsion's propeller moment)
+PITCHED = ("coupled", "torsion")
+
 #: root hardware fields (`mykl.root`): empty means none (a free hinge, or the clamp of a hingeless root)
 HARDWARE = {"flap_spring": "Flap spring", "lag_spring": "Lag spring", "lag_damper": "Lag damper"}
 
@@ -83,6 +86,11 @@ _CORE_WORDS = {"mass": "Weight (mass = W/g)", "ei_flat": "Flatwise stiffness E·
                "rpm": "Rotor speed", "modes": "Number of modes", "mass_per_length": "Mass per length",
                "blade": "Blade", "twist": "Twist", "segments": "Segments", "pitch": "Pitch",
                "root_radius": "Hinge offset", "length": "Blade length", "modulus": "Young's modulus E", **HARDWARE}
+
+#: a core refusal naming a property the fields do not hold: (the app field to mark, what to do instead)
+_NOT_IN_FIELDS = {"gj": ("axis", "Torsion: this blade has no torsion properties (gj, flap_inertia and lag_inertia "
+                                 "per station), which these fields do not hold; open a blade file (.toml or .csv) "
+                                 "that gives them, or choose another axis")}
 
 _HINGE_ON_AXIS = (
     "The thesis's GUI refuses a hinged blade with e = 0; mykl computes it, but note why: with the hinge on the "
@@ -231,6 +239,8 @@ def core_problem(exc: InputError, form: str) -> tuple[str, str]:
     The message's leading ``"<field>: "`` (the core's convention) becomes the field's name in words.
     """
     key = exc.field or ""
+    if key in _NOT_IN_FIELDS:  # a property the fields do not hold: the fix is a blade file that gives it
+        return _NOT_IN_FIELDS[key]
     target = _CORE_FIELDS.get(form, {}).get(key) or (key if key in _SHARED_FIELDS else "general")
     text = str(exc)
     head = f"{key}:"
@@ -300,7 +310,7 @@ def _analysis(values: Mapping[str, Any], get: _Collector, units: str) -> dict[st
                            why="it is the radius of the hinge, measured from the rotor axis"))
     axis = values.get("axis", "flatwise")
     pitch = 0.0
-    if axis == "coupled":
+    if axis in PITCHED:
         pitch = get(lambda: number(values.get("pitch", "0"), "Collective pitch", "pitch", nonnegative=False)) or 0.0
     hardware = {}
     for key, what in HARDWARE.items():

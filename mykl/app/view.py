@@ -165,7 +165,7 @@ class DesignerView:
         return box
 
     def _build_analysis(self) -> list[W.Widget]:
-        self.axis = self._choice("axis", W.ToggleButtons(options=["flatwise", "edgewise", "coupled"],
+        self.axis = self._choice("axis", W.ToggleButtons(options=["flatwise", "edgewise", "coupled", "torsion"],
                                                          value="flatwise", style={"button_width": "74px"}))
         self.pitch = self._text("pitch", "0", width="80px")
         self.rpm = self._text("rpm", "203", width="100px")
