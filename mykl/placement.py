@@ -246,6 +246,10 @@ def _stations(blade: Blade, stations, regions) -> np.ndarray:
         return np.arange(1, blade.n_stations) if not regions else np.zeros(0, dtype=int)
     st = np.array(check_indices("stations", stations, 1, blade.n_stations - 1,
                                 "a station index (the root cannot move)"), dtype=int)
+    if np.unique(st).size != st.size:
+        twice = int(next(j for j in st if np.count_nonzero(st == j) > 1))
+        raise InputError(f"stations: station {twice} is given twice; give each station once (its added mass is one "
+                         "design variable)", field="stations", value=stations)
     if st.size == 0 and not regions:
         raise InputError(f"stations: give station indices from 1 to {blade.n_stations - 1} (the root cannot move)",
                          field="stations", value=stations)

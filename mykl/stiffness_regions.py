@@ -24,6 +24,7 @@ from typing import ClassVar
 import numpy as np
 
 from .blade import Blade
+from .checks import as_pair, check_indices
 from .errors import InputError
 
 #: the stiffness fields each analysis sees
@@ -87,12 +88,19 @@ class ResolvedRegion:
     high: float
 
 
-def _pair(where: str, value, kind) -> tuple:
+def _pair(where: str, value, last_station: int | None = None) -> tuple:
+    """Two numbers (first, last) by `mykl.checks.as_pair` (text and booleans refused, not parsed), or, with
+    ``last_station``, two integers (a float such as 1.5 is refused by `mykl.checks.check_indices`, not read as 1;
+    the caller checks their order and range); an InputError naming ``stiffness`` and ``where``."""
     try:
-        a, b = (kind(v) for v in value)
-    except (TypeError, ValueError):
-        raise InputError(f"{where}: give two numbers (first, last)", field="stiffness", value=value) from None
-    return a, b
+        pair = as_pair(where, value, "numbers")
+        if last_station is not None:
+            if not all(isinstance(v, (int, np.integer)) for v in value):
+                check_indices(where, list(value), 1, last_station, "a station index")
+            pair = tuple(int(v) for v in value)
+    except InputError as exc:
+        raise InputError(str(exc), field="stiffness", value=value) from None
+    return pair
 
 
 def _segments(blade: Blade, region: Region, where: str) -> np.ndarray:
@@ -101,12 +109,12 @@ def _segments(blade: Blade, region: Region, where: str) -> np.ndarray:
         raise InputError(f"{where}: give exactly one of stations=(first, last) and radius=(r0, r1)",
                          field="stiffness", value=region)
     if region.stations is not None:
-        j0, j1 = _pair(f"{where}.stations", region.stations, int)
+        j0, j1 = _pair(f"{where}.stations", region.stations, n - 1)
         if not 1 <= j0 <= j1 <= n - 1:
             raise InputError(f"{where}.stations: {region.stations} is outside the blade; give 1 <= first <= last <= "
                              f"{n - 1} (the segment inboard of each station)", field="stiffness", value=region.stations)
         return np.arange(j0, j1 + 1)
-    r0, r1 = _pair(f"{where}.radius", region.radius, float)
+    r0, r1 = _pair(f"{where}.radius", region.radius)
     if not (math.isfinite(r0) and math.isfinite(r1) and r0 < r1):
         raise InputError(f"{where}.radius: give an interval r0 < r1 (length)", field="stiffness", value=region.radius)
     mid = 0.5 * (blade.radius[1:] + blade.radius[:-1])
@@ -119,7 +127,7 @@ def _segments(blade: Blade, region: Region, where: str) -> np.ndarray:
 
 
 def _bounds(where: str, bounds) -> tuple[float, float]:
-    low, high = _pair(f"{where}.bounds", bounds, float)
+    low, high = _pair(f"{where}.bounds", bounds)
     if not (0 < low <= 1 <= high < math.inf):
         raise InputError(f"{where}.bounds: {bounds}; give finite factors 0 < low <= 1 <= high",
                          field="stiffness", value=bounds)
@@ -146,6 +154,9 @@ def _region(blade: Blade, region, kind: str, where: str) -> ResolvedRegion:
         raise InputError(f"{where}: give mykl.Region(stations=(first, last) or radius=(r0, r1), fields=..., "
                          "bounds=(low, high)) or mykl.PitchLink(bounds=(low, high))", field="stiffness", value=region)
     segments = _segments(blade, region, where)
+    if isinstance(region.fields, str):  # tuple("gj") would be its letters
+        raise InputError(f"{where}.fields: {region.fields!r} is one name, not a tuple of them; give "
+                         f"fields=({region.fields!r},)", field="stiffness", value=region.fields)
     fields = tuple(region.fields)
     if not fields or any(f not in FIELDS[kind] for f in fields):
         raise InputError(f"{where}.fields: {fields!r}; this analysis sees {', '.join(map(repr, FIELDS[kind]))}",
