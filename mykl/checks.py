@@ -35,6 +35,7 @@ input                    low            high         unit             why this r
 ``samples``              3              1e6          azimuths         FFT samples of one revolution (airloads)
 ``margin``               0              100          percent          placement margin of a fan
 ``xtol``                 1e-15          0.1          relative         a crossing's speed: rounding to a tenth
+``step``                 1e-10          0.01         relative         a difference step: rounding / h, h^2 error
 ``port``                 1              65535        TCP port         the web app's port on 127.0.0.1
 ``file_size``            0              8 MiB        bytes            a 5001-station file is about 0.6 MB
 ``name``                 0              1000         characters       blade name and source texts
@@ -101,6 +102,7 @@ LIMITS = MappingProxyType({
     "samples": Limit(3, 1_000_000, "azimuths", "FFT samples of one revolution"),
     "margin": Limit(0.0, 100.0, "percent", "placement margin"),
     "xtol": Limit(1e-15, 0.1, "relative", "a root's tolerance: from rounding to a tenth of the value"),
+    "step": Limit(1e-10, 0.01, "relative", "a finite-difference step: rounding grows as 1/h, truncation as h^2"),
     "port": Limit(1, 65535, "", "TCP ports"),
     "file_size": Limit(0, 8 * 1024 * 1024, "bytes", "a 5001-station file is about 0.6 MB"),
     "name": Limit(0, 1000, "characters", "blade name and source texts"),

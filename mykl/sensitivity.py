@@ -56,7 +56,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .errors import InputError
+from .checks import check_range
+from .errors import InputError, shown
 from .sensitivity_torsion import _per_omega
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -127,6 +128,12 @@ def sensitivity(result: ModalResult, name: str, step: float = STEP) -> np.ndarra
         "pitch_link_stiffness", "hinge_offset" and "rpm"; rad/s per unit of the parameter, in the blade's
         units; read-only.
     """
+    from .results import ModalResult
+
+    if not isinstance(result, ModalResult):
+        raise InputError(f"result: {shown(result)[:60]} is not a result of mykl.solve; give one (r = mykl.solve(...); "
+                         "r.sensitivity(name))", field="result", value=result)
+    step = check_range("step", step, "step", "a relative step")
     if not isinstance(name, str) or name not in NAMES:
         raise InputError(f"name: unknown parameter {name!r}; use one of {', '.join(map(repr, NAMES))}",
                          field="name", value=name)
