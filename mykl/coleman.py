@@ -55,12 +55,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from .blade import Blade, resolve
-from .checks import as_array, check_count, check_nonnegative, check_positive, rpm_to_rad_s
+from .checks import as_array, check_count, check_nonnegative, check_positive, check_range, rpm_to_rad_s
 from .errors import InputError, shown
 from .plotting import axes_pair
 from .response import readonly
 from .root import hinge_moments, rigid_inertia, root_damper
-from .units import label
+from .units import check_units, label
 
 
 def _pair(name: str, value) -> tuple[float, float]:
@@ -107,8 +107,14 @@ class Coleman:
         object.__setattr__(self, "blades", check_count(
             "blades", self.blades, what="a number of blades", low=3,
             why="the multiblade model needs three or more: a 2-bladed rotor has periodic coefficients"))
+        check_units(self.units)
         for name in ("lag_inertia", "lag_moment", "blade_mass"):
             check_positive(name, getattr(self, name))
+        if self.lag_moment**2 > self.lag_inertia * self.blade_mass * (1.0 + 1e-12):
+            raise InputError(f"lag_moment: S = {self.lag_moment:g} exceeds sqrt(I m_b) = "
+                             f"{math.sqrt(self.lag_inertia * self.blade_mass):g}, which no blade can (S^2 <= I m_b for "
+                             "any mass distribution: Cauchy-Schwarz); check lag_moment, lag_inertia and blade_mass "
+                             "(their units)", field="lag_moment", value=self.lag_moment)
         object.__setattr__(self, "lag_damper", check_nonnegative("lag_damper", self.lag_damper))
         for name, positive in (("hub_mass", True), ("hub_stiffness", True), ("hub_damping", False)):
             pair = _pair(name, getattr(self, name))
@@ -296,7 +302,11 @@ def _growing(s: np.ndarray) -> bool:
 def sweep(model: Coleman, rpm: Sequence[float] | np.ndarray, w_lag: Sequence[float] | np.ndarray) -> GroundResonance:
     """Eigenvalues of ``model`` at each rotor speed ``rpm`` (RPM) with the lag frequencies ``w_lag`` (rad/s)."""
     rpm = as_array("rpm", rpm)
-    w_lag = np.broadcast_to(as_array("w_lag", [w_lag] if np.ndim(w_lag) == 0 else w_lag), rpm.shape)
+    w_lag = as_array("w_lag", [w_lag] if np.ndim(w_lag) == 0 else w_lag)
+    if w_lag.size not in (1, rpm.size):
+        raise InputError(f"w_lag: {w_lag.size} lag frequencies for {rpm.size} rotor speeds; give one per speed (or one "
+                         "for all)", field="w_lag", value=w_lag)
+    w_lag = np.broadcast_to(w_lag, rpm.shape)
     if rpm.ndim != 1 or rpm.size < 2 or not np.all(np.isfinite(rpm)) or np.any(rpm < 0) or np.any(np.diff(rpm) <= 0):
         raise InputError("rpm: give at least two increasing rotor speeds >= 0 (RPM)", field="rpm", value=rpm)
     if not np.all(np.isfinite(w_lag)) or np.any(w_lag <= 0):
@@ -335,6 +345,7 @@ def ground_resonance(blade: Blade | str, rpm: Sequence[float] | np.ndarray, blad
 # ------------------------------------------------------------------ closed forms
 def isotropic_quartic_roots(model: Coleman, omega: float, w_lag: float) -> np.ndarray:
     """Roots ``w`` (rad/s, of ``exp(i w t)``) of the undamped isotropic quartic of the module docstring."""
+    omega, w_lag = check_nonnegative("omega", omega), check_positive("w_lag", w_lag)
     wh2 = model.hub_stiffness[0] / model.total_mass[0]
     eps = model.coupling
     # (wh2 - w^2)(w_lag^2 - (w - Om)^2) - eps w^4 = 0, expanded in powers of w
@@ -346,7 +357,7 @@ def isotropic_quartic_roots(model: Coleman, omega: float, w_lag: float) -> np.nd
 def weak_coupling_half_width(model: Coleman, omega: float, w_lag: float) -> float:
     """``sqrt(eps w_h^3 / w_lag)``: half-width in ``w_h - (Omega - w_lag)`` of the undamped unstable band (rad/s)."""
     wh = model.hub_frequency[0]
-    return math.sqrt(model.coupling * wh**3 / w_lag)
+    return math.sqrt(model.coupling * wh**3 / check_positive("w_lag", w_lag))
 
 
 def deutsch_damper(model: Coleman, w_lag: float) -> float:
@@ -355,6 +366,7 @@ def deutsch_damper(model: Coleman, w_lag: float) -> float:
     The weak-coupling stability boundary at the coincidence ``w_h = Omega - w_lag`` (module
     docstring), for the hub damper ``C_h`` of the x direction.
     """
+    w_lag = check_positive("w_lag", w_lag)
     ch = model.hub_damping[0]
     if ch <= 0:
         raise InputError("hub_damping: Deutsch's criterion needs a hub damper > 0 (without one no lag damper "
@@ -366,6 +378,8 @@ def deutsch_damper(model: Coleman, w_lag: float) -> float:
 def required_lag_damper(model: Coleman, rpm: Sequence[float] | np.ndarray, w_lag: Sequence[float] | np.ndarray,
                         rtol: float = 1e-6) -> float:
     """The smallest lag damper (per blade) for which no speed in ``rpm`` is unstable, by bisection on the model."""
+    rtol = check_range("rtol", rtol, "xtol", "a relative tolerance")
+
     def stable(c: float) -> bool:
         return not sweep(model.replace(lag_damper=c), rpm, w_lag).unstable.any()
 

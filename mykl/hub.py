@@ -37,7 +37,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .checks import as_complex_array, check_count
+from .checks import LIMITS, as_complex_array, check_count, check_flag, check_indices, check_nonnegative
 from .errors import InputError, shown
 from .plotting import axes_of
 from .response import Response, readonly
@@ -99,6 +99,7 @@ class RootLoads:
                 or not all(isinstance(r, Response) for r in responses):
             raise InputError("responses: give a list of at least one mykl.respond result", field="responses",
                              value=responses)
+        check_flag("centrifugal", centrifugal)
         units, rpm = responses[0].blade.units, responses[0].rpm
         top = 0
         for r in responses:
@@ -307,6 +308,7 @@ def reaching_harmonics(blades: int, direction: str, top: int) -> np.ndarray:
     hinge transmits only its offset times the shear, so the vertical force is the flatwise rule.
     """
     nb = _check_blades(blades)
+    (top,) = check_indices("top", [top], 0, int(LIMITS["samples"].high), "a highest harmonic")  # of any FFT
     n = np.arange(1, top + 1)
     near = np.mod(n, nb)
     if direction == "flatwise":
@@ -319,5 +321,5 @@ def reaching_harmonics(blades: int, direction: str, top: int) -> np.ndarray:
 
 def nearest_reaching(per_rev: float, blades: int, direction: str) -> int:
     """The hub-reaching harmonic (see `reaching_harmonics`) nearest to a mode at ``per_rev``."""
-    ns = reaching_harmonics(blades, direction, int(math.ceil(per_rev)) + blades + 1)
+    ns = reaching_harmonics(blades, direction, int(math.ceil(check_nonnegative("per_rev", per_rev))) + blades + 1)
     return int(ns[np.argmin(np.abs(ns - per_rev))])
