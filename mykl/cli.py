@@ -8,7 +8,8 @@ Every argument is checked before the computation, against the ranges of `mykl.ch
 output files follow the rules of `mykl.outputs` (never an input, an existing one only with
 ``--force``, written atomically).
 
-``--twist`` and ``--pitch`` act on the coupled analysis only, and both are refused for the
+``--twist`` and ``--pitch`` act on the coupled and torsion analyses only (the principal axes' angle,
+and the propeller moment, which both read the twist plus the pitch), and both are refused for the
 flatwise and edgewise axes (rather than one being ignored): a twist of the principal axes does not
 change an uncoupled bending analysis. ``--twist`` *adds* a linear twist to the blade's own.
 """
@@ -24,7 +25,17 @@ from pathlib import Path
 import numpy as np
 
 from .blade import BUNDLED, resolve
-from .checks import LIMITS, check_angle, check_count, check_modes, check_pitch, check_port, check_range, check_rpm
+from .checks import (
+    LIMITS,
+    PITCH_AXES,
+    check_angle,
+    check_count,
+    check_modes,
+    check_pitch,
+    check_port,
+    check_range,
+    check_rpm,
+)
 from .errors import InputError
 from .fans import DEFAULT_SPEEDS, FAN_AXES, fan
 from .options import DEFAULT_MODES
@@ -33,7 +44,8 @@ from .solver import solve
 from .transfer import AXES, CONVENTIONS
 
 #: the one message for a twist given to an uncoupled analysis
-TWIST_ONLY_COUPLED = "twist: --twist only affects the coupled analysis; use --axis coupled or leave --twist out"
+TWIST_ONLY_COUPLED = ("twist: --twist only affects the coupled and torsion analyses; use --axis coupled or "
+                      "torsion, or leave --twist out")
 
 
 def _input_files(args: argparse.Namespace) -> list[str]:
@@ -52,7 +64,7 @@ def _check_analyze(args: argparse.Namespace) -> None:
     if args.rpm is not None:
         check_rpm(args.rpm)
     check_pitch(args.pitch, args.axis)
-    if check_angle("twist", args.twist) != 0.0 and args.axis != "coupled":
+    if check_angle("twist", args.twist) != 0.0 and args.axis not in PITCH_AXES:
         raise InputError(TWIST_ONLY_COUPLED, field="twist", value=args.twist)
     _check_outputs(args)
 
@@ -206,9 +218,11 @@ def build_parser() -> argparse.ArgumentParser:
     a.add_argument("--rpm", type=float, default=None, help="rotor speed in RPM (default: the blade's nominal speed)")
     a.add_argument("--convention", choices=CONVENTIONS, default="default",
                    help="'default' (corrected model) or 'thesis' (the thesis's Appendix A model)")
-    a.add_argument("--pitch", type=float, default=0.0, help="collective pitch in degrees (coupled axis only)")
+    a.add_argument("--pitch", type=float, default=0.0,
+                   help="collective pitch in degrees (coupled and torsion axes only)")
     a.add_argument("--twist", type=float, default=0.0,
-                   help="add a linear twist, degrees at the tip (0 at the root), to the blade's (coupled axis only)")
+                   help="add a linear twist, degrees at the tip (0 at the root), to the blade's (coupled and "
+                        "torsion axes only)")
     a.add_argument("--plot", metavar="PNG", help="write a mode-shape plot (.png, .pdf, .svg, ...)")
     a.add_argument("--json", metavar="FILE", help="write the result as JSON")
     a.add_argument("--csv", metavar="FILE", help="write the mode shapes as CSV")

@@ -7,6 +7,7 @@ import shutil
 import subprocess
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 import mykl
@@ -129,7 +130,7 @@ def test_stdout_to_a_full_device_is_a_clear_error():
 
 def test_twist_and_pitch_are_refused_alike_for_an_uncoupled_axis(capsys):
     assert main(["analyze", "h3", "--twist", "5"]) == 2
-    assert "twist: --twist only affects the coupled analysis" in capsys.readouterr().err
+    assert "twist: --twist only affects the coupled and torsion analyses" in capsys.readouterr().err
     assert main(["analyze", "h3", "--pitch", "5"]) == 2
     assert "pitch: collective pitch only affects the coupled and torsion analyses" in capsys.readouterr().err
 
@@ -163,3 +164,21 @@ def test_the_book_lists_every_argument_of_every_subcommand_with_its_choices():
             missing = [c for c in action.choices or () if f"`{c}`" not in rows[arg]]
             assert not missing, f"mykl {name} {arg}: choices {missing} not in book/cli.md"
     assert "## Fan diagrams" in page and all(f"- `{axis}`" in page for axis in mykl.fans.FAN_AXES)
+
+
+def test_twist_and_pitch_reach_the_torsion_analysis(tmp_path, capsys):
+    """The propeller moment of the torsion analysis reads the twist plus the pitch (`mykl.torsion`), so
+    ``--twist`` and ``--pitch`` act on it, as `mykl.solve` does with the same blade."""
+    n = mykl.h3().n_stations
+    blade = mykl.h3().replace(gj=np.full(n, 2e8), flap_inertia=np.full(n, 0.05), lag_inertia=np.full(n, 1.0))
+    path = tmp_path / "t.toml"
+    blade.save(path)
+    assert main(["analyze", str(path), "--axis", "torsion", "--twist", "-8", "--pitch", "10", "--json",
+                 str(tmp_path / "t.json")]) == 0
+    capsys.readouterr()
+    twisted = blade.replace(twist=blade.twist - 8.0 * (blade.radius - blade.root_radius) / blade.length)
+    ref = mykl.solve(twisted, axis="torsion", pitch=10.0).omega
+    got = json.loads((tmp_path / "t.json").read_text())
+    assert got["pitch_deg"] == 10.0
+    np.testing.assert_allclose(got["omega_rad_s"], ref, rtol=1e-12)
+    assert not np.allclose(ref, mykl.solve(blade, axis="torsion").omega, rtol=1e-6)  # they matter

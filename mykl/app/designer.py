@@ -42,6 +42,7 @@ from typing import Any
 import numpy as np
 
 from ..blade import BUNDLED, Blade, bundled
+from ..checks import PITCH_AXES
 from ..errors import InputError
 from ..fans import fan
 from ..files import bundled_text
@@ -234,7 +235,7 @@ class BladeDesigner(FileMixin, ResponsePanel, DesignerView):
             self._on_input(change)
 
     def _on_axis(self, change: Any) -> None:
-        self.pitch.disabled = self.axis.value not in forms.PITCHED
+        self.pitch.disabled = self.axis.value not in PITCH_AXES
         if change is not None:
             self._on_input(change)
 

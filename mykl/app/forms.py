@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 
 from ..blade import MATERIALS_PSI, Blade, parse
-from ..checks import check_rpm
+from ..checks import PITCH_AXES, check_rpm
 from ..errors import InputError
 from ..options import DEFAULT_MODES
 from ..sections import SECTION_FIELDS
@@ -62,9 +62,6 @@ _ANALYSIS_DEFAULTS = {"units": "ips", "material": "aluminium", "modulus": "", "a
 _QUANTITY = {"modulus": "modulus", "hinge_offset": "length", "length": "length", "i_flat": "inertia",
              "i_edge": "inertia", "flap_spring": "spring", "lag_spring": "spring", "lag_damper": "damper",
              "load_amplitude": "force_per_length"}
-
-#: the axes whose analysis takes the collective pitch (the coupled bending, and torsion's propeller moment)
-PITCHED = ("coupled", "torsion")
 
 #: root hardware fields (`mykl.root`): empty means none (a free hinge, or the clamp of a hingeless root)
 HARDWARE = {"flap_spring": "Flap spring", "lag_spring": "Lag spring", "lag_damper": "Lag damper"}
@@ -310,7 +307,7 @@ def _analysis(values: Mapping[str, Any], get: _Collector, units: str) -> dict[st
                            why="it is the radius of the hinge, measured from the rotor axis"))
     axis = values.get("axis", "flatwise")
     pitch = 0.0
-    if axis in PITCHED:
+    if axis in PITCH_AXES:
         pitch = get(lambda: number(values.get("pitch", "0"), "Collective pitch", "pitch", nonnegative=False)) or 0.0
     hardware = {}
     for key, what in HARDWARE.items():
