@@ -85,34 +85,33 @@ def _check_load(blade: Blade, load: Any, axis: str) -> np.ndarray:
     return arr
 
 
-def _frequencies(harmonic: Any, rpm: float, omega: Any) -> np.ndarray:
-    """Excitation frequencies (rad/s): ``harmonic`` x Omega, or ``omega`` directly."""
-    name, value = ("harmonic", harmonic) if omega is None else ("omega", omega)
+def _frequencies(harmonic: Any, rpm: float, omega: Any, per_rev: str = "harmonic") -> np.ndarray:
+    """Excitation frequencies (rad/s): ``harmonic`` x Omega, or ``omega`` directly; ``per_rev`` is the name of the
+    argument that gave ``harmonic`` ("harmonic" for `respond`, "harmonics" for `sweep`)."""
+    name, value = (per_rev, harmonic) if omega is None else ("omega", omega)
     # one number, or a flat list of them: booleans, text, complex values and nested lists are refused
     w = as_array(name, value) if np.ndim(value) else np.array([as_number(name, value)])
-    if omega is None:
-        w = w * rpm_to_rad_s(rpm)
     if w.size == 0 or not np.all(np.isfinite(w)) or np.any(w < 0):
         raise InputError(f"{name}: {shown(value)} must be a number >= 0 (or a 1-D array of them)", field=name,
                          value=value)
-    if omega is None and rpm == 0 and np.any(w > 0):
-        raise InputError("harmonic: at rest (rpm = 0) n/rev is 0 rad/s; give omega= (rad/s) for a non-rotating "
-                         "blade", field="harmonic", value=harmonic)
-    return w
+    if omega is None and rpm == 0 and np.any(w > 0):  # n x 0 would be the static load, not what was asked
+        raise InputError(f"{name}: at rest (rpm = 0) n/rev is 0 rad/s; give omega= (rad/s) for a non-rotating "
+                         "blade", field=name, value=harmonic)
+    return w * rpm_to_rad_s(rpm) if omega is None else w
 
 
-def _solve(blade: Any, rpm: Any, load: Any, harmonic: Any, axis: str, damping: Any,
-           omega: Any, pitch: Any) -> tuple[Blade, float, np.ndarray, np.ndarray, np.ndarray, Setup]:
+def _solve(blade: Any, rpm: Any, load: Any, harmonic: Any, axis: str, damping: Any, omega: Any, pitch: Any,
+           per_rev: str = "harmonic") -> tuple[Blade, float, np.ndarray, np.ndarray, np.ndarray, Setup]:
     blade = resolve(blade)
     check_choice("axis", axis, AXES)
     refuse_flap_lag_only(blade, axis, "mykl.respond")
     rpm = speed_of(blade, rpm)
     force = _check_load(blade, load, axis)
     g = check_loss_factor(damping)
-    w = _frequencies(harmonic, rpm, omega)
+    w = _frequencies(harmonic, rpm, omega, per_rev)
     chain = setup(blade, rpm, axis, g, pitch)
     part = force[chain.first:][::-1]
-    result = states(chain, w, part.reshape(part.shape[0], -1), "harmonic" if omega is None else "omega")
+    result = states(chain, w, part.reshape(part.shape[0], -1), per_rev if omega is None else "omega")
     result = _with_hub(result, blade, force, chain.first)
     if not np.all(np.isfinite(result)):
         raise InputError(f"load: the response to loads as large as {np.abs(force).max():g} overflows floating point; "
@@ -355,7 +354,7 @@ def sweep(blade: Blade | str, rpm: float | None, load: Sequence[complex] | np.nd
     if harmonics is not None and omega is not None:
         raise InputError("omega: give the frequencies once, as harmonics (per rev) or as omega (rad/s), not both",
                          field="omega", value=omega)
-    blade, rpm, w, _, result, _ = _solve(blade, rpm, load, harmonics, axis, damping, omega, pitch)
+    blade, rpm, w, _, result, _ = _solve(blade, rpm, load, harmonics, axis, damping, omega, pitch, "harmonics")
     return Sweep(blade=blade, rpm=rpm, axis=axis, omega=readonly(w),
                  tip=readonly(_quantity(result[:, -1], "deflection")),
                  root_shear=readonly(_quantity(result[:, 0], "shear")),
