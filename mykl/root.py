@@ -121,6 +121,7 @@ def root_damper(blade: Any, axis: str) -> float:
 
 def root_station(blade: Any, axis: str) -> int:
     """Index (root first) of the station where ``axis`` is hinged: the lag hinge edgewise, else 0."""
+    check_choice("axis", axis, ("flatwise", "edgewise", "coupled"))
     e = getattr(blade, "lag_hinge_offset", None)
     if axis == "flatwise" or e is None:
         return 0
@@ -229,6 +230,10 @@ def rigid_damped_root(blade: Any, rpm: float, axis: str = "edgewise") -> complex
     damper edgewise); ``zeta = C / (2 I w_n)``.
     """
     wn = rigid_frequency(blade, rpm, axis)
+    if math.isinf(wn):
+        raise InputError(f"axis: the root is clamped {axis} (a hingeless root without a {SPRING_FIELD[axis]}, or an "
+                         "infinite one), so the rigid blade has no rotation to damp; give a hinged root or a finite "
+                         "spring", field="axis", value=axis)
     i, _ = rigid_inertia(blade, axis)
     roots = np.roots([i, root_damper(blade, axis), i * wn**2]).astype(complex)
     return complex(roots[np.argmax(roots.imag)])
