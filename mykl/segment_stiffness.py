@@ -26,7 +26,7 @@ def segment_matrices(fields: np.ndarray, dim: int) -> np.ndarray:
     """
     fr, dr = _force_disp(dim)
     F_df, F_dd, F_ff, F_fd = (_block(fields, rows, cols) for rows, cols in ((dr, fr), (dr, dr), (fr, fr), (fr, dr)))
-    A_inv = np.linalg.inv(F_df)
+    A_inv = _inverse(F_df)
     K_oo = -A_inv @ F_dd
     K_oi = A_inv
     K_io = F_fd + F_ff @ K_oo
@@ -40,6 +40,23 @@ def segment_matrices(fields: np.ndarray, dim: int) -> np.ndarray:
     E = E + np.swapaxes(E, -1, -2)  # (E + E^T) / 2: symmetric exactly
     E *= 0.5
     return E
+
+
+#: the signs of the adjugate of a 2x2 matrix, ``[[d, -b], [-c, a]]`` for ``[[a, b], [c, d]]``
+_ADJUGATE_SIGNS = np.array([[1.0, -1.0], [-1.0, 1.0]])
+_ADJUGATE_SIGNS.setflags(write=False)
+
+
+def _inverse(A: np.ndarray) -> np.ndarray:
+    """The inverses of the stacked square matrices ``A`` (..., d, d): for d = 2 (a flatwise or edgewise segment's
+    flexibility) the adjugate over the determinant, a few elementwise operations instead of a batched LAPACK call;
+    the coupled and flap-lag-torsion blocks by `numpy.linalg.inv`."""
+    if A.shape[-1] != 2:
+        return np.linalg.inv(A)
+    det = A[..., 0, 0] * A[..., 1, 1] - A[..., 0, 1] * A[..., 1, 0]
+    adjugate = np.swapaxes(A[..., ::-1, ::-1], -1, -2) * _ADJUGATE_SIGNS
+    adjugate /= det[..., None, None]
+    return adjugate
 
 
 @cache
