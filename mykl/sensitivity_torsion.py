@@ -51,7 +51,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .checks import RPM_TO_RAD_S, rpm_to_rad_s
-from .errors import InputError
+from .errors import InputError, shown
 
 if TYPE_CHECKING:  # pragma: no cover
     from .blade import Blade
@@ -92,9 +92,20 @@ def _pitch_link(result: ModalResult, twist: np.ndarray, modal_mass: np.ndarray) 
     return twist[:, 0] ** 2 / modal_mass
 
 
+def _require(result: ModalResult, analysis: str, coupled: bool) -> None:
+    """InputError naming ``result`` unless it is a result of ``analysis`` (torsion, or flap-lag-torsion)."""
+    axis = getattr(result, "axis", None)
+    twists = hasattr(getattr(result, "shapes", None), "twist")
+    if not (twists and axis == ("coupled" if coupled else "torsion")):
+        raise InputError(f"result: {shown(result)[:60]} is not a {analysis} result; give one, or use "
+                         "mykl.sensitivity.sensitivity (result.sensitivity(name)), which takes every analysis",
+                         field="result", value=result)
+
+
 def torsion_sensitivity(result: ModalResult, name: str) -> np.ndarray:
     """d omega / dp of an uncoupled torsion result (``axis="torsion"``): "gj", the inertias,
     "pitch_link_stiffness" or "rpm", exact."""
+    _require(result, "torsion (axis='torsion')", coupled=False)
     if name not in TORSION_NAMES:
         raise InputError(f"name: the uncoupled torsion analysis depends on gj, the section inertias, the pitch link, "
                          f"the rotor speed and (through the trapeze effect) the masses only, not on {name!r}; use "
@@ -222,6 +233,7 @@ def flt_sensitivity(result: ModalResult, name: str, step: float) -> np.ndarray:
     """d omega / dp of a flap-lag-torsion result (``axis="coupled"`` with torsion properties)."""
     from .sensitivity import offset_difference
 
+    _require(result, "flap-lag-torsion (axis='coupled' on a blade with torsion properties)", coupled=True)
     if name not in FLT_NAMES:
         raise InputError(f"name: a flap-lag-torsion analysis offers {', '.join(map(repr, FLT_NAMES))}"
                          + ("; it has two bending stiffnesses, use 'ei_flat' or 'ei_edge'" if name == "ei" else ""),
