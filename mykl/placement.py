@@ -322,11 +322,11 @@ def place(blade: Blade | str, rpm: float | None, targets, stations: Sequence[int
     kind = "flt" if axis == "coupled" and blade.has_torsion else axis
     regions = () if stiffness is None else resolve_regions(blade, stiffness, kind)
     if axis == "torsion" and (not regions or stations is not None):
-        raise InputError("stations: tuning masses are not placed in the uncoupled torsion analysis (it feels the "
+        name, value = ("stations", stations) if stations is not None else ("stiffness", stiffness)
+        raise InputError(f"{name}: tuning masses are not placed in the uncoupled torsion analysis (it feels the "
                          "station masses only through the trapeze effect of their tension); give "
                          "stiffness=[mykl.Region(..., fields=('gj',))] and/or mykl.PitchLink(bounds=...) and no "
-                         "stations (or axis='coupled')",
-                         field="stations" if stations is not None else "stiffness", value=stations)
+                         "stations (or axis='coupled')", field=name, value=value)
     st = _stations(blade, stations, regions)
     Om = rpm * RPM_TO_RAD_S
     if Om == 0 and any(t.per_rev is not None for t in tg):

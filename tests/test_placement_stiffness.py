@@ -226,3 +226,14 @@ def test_a_pitch_link_factor_is_refused_where_the_link_does_not_act():
     p = mykl.place(mykl.h3(), 203.0, [mykl.Target(mode=3, per_rev=5, margin=MARGIN)],
                    stiffness=[mykl.Region(stations=(12, 19), bounds=(1.0, 6.0))])
     assert p.pitch_link_factor == 1.0  # not a design variable: the blade's own
+
+
+@pytest.mark.parametrize("kwargs,field", [({}, "stiffness"), ({"stations": [2]}, "stations")])
+def test_torsion_placement_without_stiffness_or_with_stations_names_the_field_it_starts_with(kwargs, field):
+    """The message starts with the field it names (it said "stations:" while naming stiffness)."""
+    blade = Blade.uniform(10.0, segments=4, mass_per_length=1.0, ei_flat=1e3, ei_edge=1e4, gj=1e2,
+                          flap_inertia=0.01, lag_inertia=0.1, pitch_link_stiffness=10.0)
+    extra = {} if kwargs == {} else {"stiffness": mykl.PitchLink()}
+    with pytest.raises(mykl.InputError) as exc:
+        mykl.place(blade, 30, [mykl.Target(1, omega=5.0)], axis="torsion", **kwargs, **extra)
+    assert exc.value.field == field and str(exc.value).startswith(f"{field}: ")
