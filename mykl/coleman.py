@@ -142,6 +142,7 @@ class Coleman:
 
     def matrices(self, omega: float, w_lag: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(M, D, K) of ``M q'' + D q' + K q = 0``, ``q = [zeta_1c, zeta_1s, x, y]``, at ``omega`` (rad/s)."""
+        omega, w_lag = check_nonnegative("omega", omega), check_positive("w_lag", w_lag)
         n, i, s, c = self.blades, self.lag_inertia, self.lag_moment, self.lag_damper
         h = 0.5 * n
         mx, my = self.total_mass
