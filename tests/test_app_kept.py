@@ -124,3 +124,14 @@ def test_the_torsion_axis_of_a_blade_without_torsion_says_how_to_get_one(tmp_pat
     text = _text(app, "axis")
     assert "no torsion properties" in text and "open a blade file" in text
     assert app.result.axis == "flatwise"  # the previous result stays, marked stale
+
+
+def test_switching_units_is_not_an_edit(tmp_path):
+    app = BladeDesigner(background=False, fan=False, workdir=tmp_path)
+    app.units.value = "si"
+    assert app.blade.name == mykl.h3().name and app.blade.source == mykl.h3().source
+    rows = app.table.value.splitlines()
+    cells = rows[2].split(", ")
+    rows[2] = ", ".join([cells[0], str(2 * float(cells[1])), *cells[2:]])  # a real edit: the tip weight doubled
+    app.set(table="\n".join(rows))
+    assert app.blade.name.endswith("(edited)") and not app.blade.source

@@ -245,9 +245,12 @@ class BladeDesigner(FileMixin, ResponsePanel, DesignerView):
         if old == new:
             return
         values, kept = forms.convert_fields(self.field_values(), old, new)
+        unedited = self.table.value == self._loaded_table
         self._units = new
         self._set_material_options(new)
         self._apply(values)
+        if unedited:  # the same blade in other units: still the one loaded (its name and source stand)
+            self._loaded_table = self.table.value
         if kept:
             self._show_message("units", "Converted to the new units, except " + ", ".join(kept)
                                + " (not valid numbers, so kept as typed: fix them for the new units).", "warning")
