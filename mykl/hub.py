@@ -113,6 +113,12 @@ class RootLoads:
             if r.blade.units != units:
                 raise InputError("responses: mixed unit systems; convert the blades with to_units first",
                                  field="responses")
+            first = responses[0].blade
+            if r.blade is not first and not (np.array_equal(r.blade.radius, first.radius)
+                                             and np.array_equal(r.blade.mass, first.mass)):
+                raise InputError(f"responses: responses of different blades ({first.name or 'blade'!r} and "
+                                 f"{r.blade.name or 'blade'!r}: other stations or masses); the root loads are those of "
+                                 "one blade, so give the responses of one blade", field="responses", value=r.blade)
             top = max(top, int(round(n)))
         data = {k: np.zeros(top + 1, dtype=complex) for k in _COMPONENTS}
         for r in responses:
