@@ -32,8 +32,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .blade import Blade
-from .checks import check_pitch
+from .blade import Blade, resolve
+from .checks import check_loss_factor, check_pitch
 from .derivation import phi_pair
 from .errors import InputError
 from .root import root_condition, root_damper, root_spring, root_station
@@ -109,6 +109,7 @@ def setup(blade: Blade, rpm: float, axis: str, damping: float, pitch: float = 0.
         The chain (`mykl.transfer.build`: masses, ``Omega^2`` shift, scaling, rotary inertia), the complex
         scaled field matrices, and the root springs and dampers of each direction.
     """
+    blade, damping = resolve(blade), check_loss_factor(damping)
     pitch = check_pitch(pitch, "coupled")
     if pitch != 0.0 and axis != "coupled":
         raise InputError(f"pitch: {pitch:g} deg given for the {axis} response, which has no principal-axis angle; "
