@@ -60,6 +60,7 @@ from .checks import (
     check_angle,
     check_count,
     check_finite,
+    check_keys,
     check_positive,
     check_range,
     check_rpm,
@@ -381,6 +382,7 @@ class Blade:
     # ------------------------------------------------------------ conversions
     def replace(self, **changes: Any) -> Blade:
         """A new blade with some fields changed (validated again); this one is untouched."""
+        check_keys("Blade.replace", changes, _FIELDS, "field")  # a misspelt field: did you mean ...
         data = {k: getattr(self, k) for k in _FIELDS}
         data.update(changes)
         return Blade(**data)
