@@ -107,7 +107,7 @@ class RootLoads:
             if r.rpm != rpm:
                 raise InputError(f"responses: mixed rotor speeds ({rpm:g} and {r.rpm:g} RPM); the harmonics of one "
                                  "root load are those of one rotor speed", field="responses", value=r.rpm)
-            if not (math.isfinite(n) and n == round(n) and n >= 0):
+            if not (math.isfinite(n) and abs(n - round(n)) <= 1e-12 * max(1.0, n) and n >= 0):  # to rounding
                 raise InputError(f"responses: a response at {shown(n)}/rev is not at an integer harmonic",
                                  field="responses", value=n)
             if r.blade.units != units:

@@ -302,7 +302,9 @@ def respond(blade: Blade | str, rpm: float | None, load: Sequence[complex] | np.
     om = rpm_to_rad_s(rpm)
     st = result[0]
     springs = chain.springs
-    return Response(blade=blade, rpm=rpm, axis=axis, harmonic=float(w[0] / om) if om > 0 else math.nan,
+    # the harmonic as given (w / Omega could round 3 to 2.9999999999999996); from omega, the ratio
+    n = (float(np.ravel(harmonic)[0]) if omega is None else float(w[0] / om)) if om > 0 else math.nan
+    return Response(blade=blade, rpm=rpm, axis=axis, harmonic=n,
                     omega=float(w[0]), damping=check_loss_factor(damping), load=readonly(force),
                     **{name: readonly(_quantity(st, name)) for name in _ROWS},
                     spring=springs if len(springs) > 1 else springs[0], damper=chain.damper,

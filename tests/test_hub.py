@@ -120,3 +120,23 @@ def test_bad_dissimilar_blade():
     with pytest.raises(mykl.InputError) as exc:
         hub_loads(RootLoads(vertical=[1.0]), blades=3, dissimilar={3: RootLoads()})
     assert exc.value.field == "dissimilar"
+
+
+def test_root_loads_from_responses_at_harmonics_that_do_not_divide_the_speed_exactly():
+    """n Omega / Omega need not be n in floating point (3 at 300 RPM gave 2.9999999999999996): a response keeps the
+    harmonic it was asked for, and one given by omega is read to rounding; coupled responses of an untwisted blade
+    give the flatwise and edgewise ones' root loads."""
+    blade = mykl.Blade.uniform(100.0, 0.01, 1e6, ei_edge=2e7, segments=20, root="hinged", root_radius=5.0,
+                               flap_spring=1e3, lag_spring=4e4, lag_damper=50.0)
+    flat, edge = np.linspace(0.0, 1.0, blade.n_stations), np.linspace(1.0, 0.0, blade.n_stations)
+    coupled = [mykl.respond(blade, 300, np.stack([flat, edge], 1) * n, harmonic=n, axis="coupled", damping=0.01)
+               for n in range(4)]
+    assert [r.harmonic for r in coupled] == [0.0, 1.0, 2.0, 3.0]
+    apart = [mykl.respond(blade, 300, load * n, harmonic=n, axis=axis, damping=0.01) for n in range(4)
+             for load, axis in ((flat, "flatwise"), (edge, "edgewise"))]
+    a, b = RootLoads.from_responses(coupled), RootLoads.from_responses(apart)
+    assert a.top == b.top == 3
+    for k in ("vertical", "inplane", "radial", "flap_moment", "lag_moment"):
+        np.testing.assert_allclose(getattr(a, k), getattr(b, k), rtol=0, atol=1e-12 * np.abs(getattr(b, k)).max())
+    by_omega = mykl.respond(blade, 300, flat, omega=3 * 300 * math.pi / 30, damping=0.01)
+    assert RootLoads.from_responses([by_omega]).top == 3
