@@ -278,6 +278,21 @@ def _solve_sides(model: _Model, tg: tuple[Target, ...], Om: float, cap: float, c
     return best
 
 
+def _before(blade: Blade, rpm: float, axis: str, top: int) -> tuple[int, np.ndarray]:
+    """The number of modes to follow and the blade's frequencies: the targets' highest mode and the one above it,
+    or that mode alone where the lumped blade has no more; a target beyond its modes is refused naming targets."""
+    from .solver import solve
+
+    for modes in (top + 1, top):
+        try:
+            return modes, solve(blade, rpm, axis, modes=modes).omega
+        except InputError as exc:
+            if exc.field != "modes":
+                raise
+            reason = str(exc).partition(": ")[2]
+    raise InputError(f"targets: mode {top} is not a mode of this blade: {reason}", field="targets", value=top)
+
+
 def place(blade: Blade | str, rpm: float | None, targets, stations: Sequence[int] | None = None,
           axis: str = "flatwise", max_mass: float | None = None,
           stiffness: Sequence[Region | PitchLink] | Region | PitchLink | None = None,
@@ -332,8 +347,7 @@ def place(blade: Blade | str, rpm: float | None, targets, stations: Sequence[int
     if Om == 0 and any(t.per_rev is not None for t in tg):
         raise InputError("rpm: n/rev bands need a rotor speed > 0", field="rpm", value=rpm)
     cost = blade.total_mass if stiffness_cost is None else check_positive("stiffness_cost", stiffness_cost)
-    modes = max(t.mode for t in tg) + 1
-    before = solve(blade, rpm, axis, modes=modes).omega
+    modes, before = _before(blade, rpm, axis, max(t.mode for t in tg))
     model = _Model(blade, rpm, axis, st, modes, regions)
     cap = blade.total_mass if max_mass is None else check_positive("max_mass", max_mass)
     res = _solve_sides(model, tg, Om, cap, cost)

@@ -7,6 +7,8 @@ must not exceed the smallest of them.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 from scipy.optimize import brentq
@@ -58,3 +60,20 @@ def test_bad_targets_and_stations_name_the_field():
     with pytest.raises(mykl.InputError) as exc:
         mykl.place(mykl.h3(), 203.0, [mykl.Target(mode=1, per_rev=1)], stations=[0])
     assert exc.value.field == "stations"
+
+
+def test_a_one_mass_blade_is_placed_on_its_only_mode_as_the_single_dof_formula_says():
+    """A rigid lagging mass m at r = 2 on a hinge at e = 1 with a lag spring K: w^2 = K / (m (r - e)^2) + Omega^2
+    e / (r - e), so w = 0.99 w_0 needs m = K / ((0.99 w_0)^2 - Omega^2). place follows the targets' mode and the one
+    above it where there is one; this blade has one mode (it was refused naming modes, which the user never gave),
+    and a target beyond it is refused naming targets."""
+    blade = mykl.Blade(radius=[1.0, 2.0], mass=[0.0, 1.0], ei_flat=[1.0, 1e9], root="hinged", lag_spring=10.0)
+    om = 100 * math.pi / 30
+    w0 = math.sqrt(10.0 + om**2)
+    p = mykl.place(blade, 100, [mykl.Target(1, omega=0.99 * w0)], axis="edgewise")
+    assert p.omega_before[0] == pytest.approx(w0, rel=1e-7)
+    assert p.omega_after[0] == pytest.approx(0.99 * w0, rel=1e-7)
+    assert p.added_mass[1] == pytest.approx(10.0 / ((0.99 * w0) ** 2 - om**2) - 1.0, rel=1e-6)
+    with pytest.raises(mykl.InputError) as exc:
+        mykl.place(blade, 100, [mykl.Target(2, omega=5.0)], axis="edgewise")
+    assert exc.value.field == "targets"
