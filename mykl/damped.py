@@ -53,6 +53,7 @@ import numpy as np
 from .blade import Blade, resolve
 from .checks import check_choice, check_loss_factor, rad_s_to_cpm, rpm_to_rad_s, speed_of
 from .eigen_solve import mass_coordinates, rigid_modes
+from .flt import refuse_flap_lag_only
 from .response import readonly
 from .root import root_damper
 from .tables import Table
@@ -179,6 +180,7 @@ def damped_modes(blade: Blade | str, rpm: float | None = None, axis: str = "edge
     """
     blade = resolve(blade)
     check_choice("axis", axis, AXES)
+    refuse_flap_lag_only(blade, axis, "mykl.damped_modes")
     rpm = speed_of(blade, rpm)
     g = check_loss_factor(damping)
     K, c, system = _matrices(blade, rpm, axis, g)
