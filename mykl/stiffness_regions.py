@@ -157,7 +157,13 @@ def _region(blade: Blade, region, kind: str, where: str) -> ResolvedRegion:
     if isinstance(region.fields, str):  # tuple("gj") would be its letters
         raise InputError(f"{where}.fields: {region.fields!r} is one name, not a tuple of them; give "
                          f"fields=({region.fields!r},)", field="stiffness", value=region.fields)
+    if not isinstance(region.fields, (tuple, list)):
+        raise InputError(f"{where}.fields: {region.fields!r} is not a tuple of field names; give e.g. "
+                         f"fields=({FIELDS[kind][0]!r},)", field="stiffness", value=region.fields)
     fields = tuple(region.fields)
+    if len(set(fields)) != len(fields):
+        raise InputError(f"{where}.fields: {fields!r} names a field twice; give each once", field="stiffness",
+                         value=fields)
     if not fields or any(f not in FIELDS[kind] for f in fields):
         raise InputError(f"{where}.fields: {fields!r}; this analysis sees {', '.join(map(repr, FIELDS[kind]))}",
                          field="stiffness", value=fields)
