@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from .checks import LIMITS, check_range, did_you_mean
+from .checks import LIMITS, check_magnitudes, check_range, did_you_mean
 from .errors import InputError, shown
 from .sections import SECTION_FIELDS
 
@@ -107,17 +107,6 @@ def _sorted_root_first(arrays: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
     return arrays
 
 
-def _check_magnitudes(key: str, values: np.ndarray, radius: np.ndarray, limit: str, zero_ok: bool) -> None:
-    """Every value of ``key`` within ``LIMITS[limit]`` (0 also allowed where ``zero_ok``)."""
-    lim = LIMITS[limit]
-    bad = ((values < lim.low) | (values > lim.high)) & ~((values == 0) & zero_ok)
-    if bad.any():
-        j = _first(bad)
-        raise InputError(f"{key}: the value {values[j]:g} at the station at radius {radius[j]:g} is outside the "
-                         f"accepted range {lim.low:g} to {lim.high:g} {lim.unit}" + (" (or 0)" if zero_ok else "")
-                         + " (mykl.checks.LIMITS)", field=key, value=values[j])
-
-
 def _check_physics(arrays: dict[str, np.ndarray]) -> None:
     """Masses >= 0 and some outboard, stiffnesses > 0 inboard of every station, twist angles in range."""
     radius, mass = arrays["radius"], arrays["mass"]
@@ -127,7 +116,7 @@ def _check_physics(arrays: dict[str, np.ndarray]) -> None:
     if not np.any(mass[1:] > 0):
         raise InputError("mass: every station outboard of the root has zero mass, so the blade has no modes; "
                          "give the stations their masses", field="mass")
-    _check_magnitudes("mass", mass, radius, "mass", zero_ok=True)
+    check_magnitudes("mass", mass, radius, "mass", zero_ok=True)
     for key in ("ei_flat", "ei_edge"):
         seg = arrays[key][1:]
         if np.any(seg <= 0):
@@ -137,9 +126,9 @@ def _check_physics(arrays: dict[str, np.ndarray]) -> None:
         if arrays[key][0] < 0:
             raise InputError(f"{key}: the root station's value {arrays[key][0]:g} is negative "
                              "(it is unused, but must be >= 0)", field=key, value=arrays[key][0])
-        _check_magnitudes(key, arrays[key][1:], radius[1:], "ei", zero_ok=False)
-        _check_magnitudes(key, arrays[key][:1], radius[:1], "ei", zero_ok=True)
-    _check_magnitudes("twist", arrays["twist"], radius, "twist", zero_ok=True)
+        check_magnitudes(key, arrays[key][1:], radius[1:], "ei", zero_ok=False)
+        check_magnitudes(key, arrays[key][:1], radius[:1], "ei", zero_ok=True)
+    check_magnitudes("twist", arrays["twist"], radius, "twist", zero_ok=True)
 
 
 def check_hinge(hinge_offset: Any, root: str, radius: np.ndarray) -> float | None:

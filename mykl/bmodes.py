@@ -43,6 +43,8 @@ tip offset from ``cm_axial``); mykl reads ``cm_loc`` and refuses a nonzero ``cm_
 Both main-file layouts are read: the current one, and BModes v1.03's (its CertTest decks), which labels
 the rotor speed ``romg`` and ``romg_mult`` (`LEGACY_LABELS`) and has no ``cm_axial`` line (an axial
 tip-mass offset of zero).
+A UTF-8 byte-order mark and a note after a section row's 13 values (``... 0.0  ! tip``) are ignored, as
+BModes' list-directed read and pybmodes ignore them; a row of more than 13 numbers is refused (a shifted column).
 """
 
 from __future__ import annotations
@@ -127,7 +129,7 @@ def _count(path: Path, line: int, field: str, token: str) -> int:
 def _read_main(path: Path) -> tuple[dict[str, Any], dict[str, int], np.ndarray]:
     if not path.is_file():
         raise InputError(f"path: no BModes main file at {str(path)!r}", field="path", value=str(path))
-    rows = path.read_text(encoding="utf-8", errors="replace").splitlines()
+    rows = path.read_text(encoding="utf-8-sig", errors="replace").splitlines()
     values: dict[str, Any] = {}
     lines: dict[str, int] = {}
     for n, text in enumerate(rows, start=1):
@@ -170,7 +172,7 @@ def _el_loc(rows: list[str], after: int, nselt: int, path: Path) -> tuple[np.nda
 def _read_sections(path: Path, owner: Path, line: int) -> tuple[dict[str, np.ndarray], np.ndarray]:
     if not path.is_file():
         raise _fail(owner, line, "sec_props_file", f"no section-property file {str(path)!r}", str(path))
-    rows = path.read_text(encoding="utf-8", errors="replace").splitlines()
+    rows = path.read_text(encoding="utf-8-sig", errors="replace").splitlines()
     n_secs = None
     data, where = [], []
     for n, text in enumerate(rows, start=1):
@@ -179,6 +181,7 @@ def _read_sections(path: Path, owner: Path, line: int) -> tuple[dict[str, np.nda
             if len(tokens) >= 2 and tokens[1].rstrip(":").lower() == "n_secs":
                 n_secs = _count(path, n, "n_secs", tokens[0])
             continue
+        tokens = _without_trailing_note(tokens)
         try:
             numbers = [_float(t) for t in tokens]
         except ValueError:
@@ -201,6 +204,18 @@ def _read_sections(path: Path, owner: Path, line: int) -> tuple[dict[str, np.nda
         i, j = np.argwhere(~np.isfinite(arr))[0]
         raise _fail(path, where[i], COLUMNS[j], "is not a finite number")
     return {c: arr[:, k].copy() for k, c in enumerate(COLUMNS)}, np.array(where)
+
+
+def _without_trailing_note(tokens: list[str]) -> list[str]:
+    """A section row's tokens without a note after its 13 values (``... 0.0  ! tip``), which BModes' list-directed
+    read and pybmodes ignore; a row of more than 13 numbers is left whole (and refused: a shifted column)."""
+    if len(tokens) <= len(COLUMNS):
+        return tokens
+    try:
+        _float(tokens[len(COLUMNS)])
+    except ValueError:
+        return tokens[: len(COLUMNS)]
+    return tokens
 
 
 def _refuse_data_row(path: Path, line: int, tokens: list[str]) -> None:
@@ -265,10 +280,12 @@ def _check_sections(deck: Deck, rigid_axial: bool) -> None:
     if bad.size:
         raise _fail(p, rows[bad[0] + 1], "sec_loc", "sec_loc is not increasing (each position at most twice, "
                     "for a jump in the properties)", float(loc[bad[0] + 1]))
-    for column, low in (("mass_den", 0.0), ("flp_iner", 0.0), ("edge_iner", 0.0), ("axial_stff", 0.0)):
+    for column, low in (("mass_den", 0.0), ("flp_iner", 0.0), ("edge_iner", 0.0), ("tor_stff", 0.0),
+                        ("axial_stff", 0.0)):
         neg = np.flatnonzero(s[column] < low)
         if neg.size:
-            raise _fail(p, rows[neg[0]], column, f"{column} {s[column][neg[0]]:g} is negative",
+            raise _fail(p, rows[neg[0]], column, f"{column} {s[column][neg[0]]:g} is negative; give a value >= 0"
+                        + (" (0 at every section: a blade rigid in torsion)" if column == "tor_stff" else ""),
                         float(s[column][neg[0]]))
     for column in ("flp_stff", "edge_stff"):
         neg = np.flatnonzero(s[column] <= 0)

@@ -22,9 +22,11 @@ input                    low            high         unit             why this r
 ``segment``              1e-9           1            of tip radius    shorter segments are below rounding of the radii
 ``mass`` (per station)   0 or 1e-12     1e12         mass             0 is legal (a massless root station)
 ``ei`` (per segment)     1e-12          1e24         stiffness        the root station's unused value may be 0
+``gj`` (per segment)     1e-12          1e24         stiffness        as ``ei``: G J, the torsional stiffness
+``inertia`` (station)    0 or 1e-24     1e24         mass x length^2  the mass range at radii of gyration 1e-6 to 1e6
 ``modulus``              1e-6           1e15         psi or Pa        E of foams (1e5 Pa) to diamond (1.2e12 Pa)
 ``twist``                -360           360          degrees          a whole turn of the principal axes
-``pitch``                -90            90           degrees          collective pitch of the coupled analysis
+``pitch``                -90            90           degrees          collective pitch (coupled and torsion)
 ``stations``             2              5001         stations         5000 segments: a flatwise solve takes ~10 s
 ``segments``             1              5000         segments         `Blade.uniform`: the stations limit
 ``modes``                1              100          modes            per analysis (and per family of a fan)
@@ -89,6 +91,8 @@ LIMITS = MappingProxyType({
     "segment": Limit(1.0e-9, 1.0, "of the tip radius", "shorter segments are below the rounding of the radii"),
     "mass": Limit(1.0e-12, 1.0e12, "mass units", "a station mass (0 is also legal)"),
     "ei": Limit(1.0e-12, 1.0e24, "stiffness units", "a segment's bending stiffness"),
+    "gj": Limit(1.0e-12, 1.0e24, "stiffness units", "a segment's torsional stiffness"),
+    "inertia": Limit(1.0e-24, 1.0e24, "mass x length^2 units", "a station's mass moment of inertia (0 is also legal)"),
     "modulus": Limit(1.0e-6, 1.0e15, "psi or Pa", "Young's modulus"),
     "twist": Limit(-360.0, 360.0, "degrees", "a whole turn of the principal axes"),
     "pitch": Limit(-90.0, 90.0, "degrees", "collective pitch"),
@@ -274,6 +278,18 @@ def check_range(name: str, value: Any, limit: str, what: str = "a number") -> fl
         raise InputError(f"{name}: {shown(value)} is outside the accepted range {lim.low:g} to {lim.high:g} "
                          f"{lim.unit} (mykl.checks.LIMITS)", field=name, value=value)
     return v
+
+
+def check_magnitudes(key: str, values: np.ndarray, radius: np.ndarray, limit: str, zero_ok: bool) -> None:
+    """Every value of the station array ``key`` within ``LIMITS[limit]`` (0 also allowed where ``zero_ok``), or an
+    InputError naming ``key``, the station's radius and the range."""
+    lim = LIMITS[limit]
+    bad = ((values < lim.low) | (values > lim.high)) & ~((values == 0) & zero_ok)
+    if bad.any():
+        j = int(np.flatnonzero(bad)[0])
+        raise InputError(f"{key}: the value {values[j]:g} at the station at radius {radius[j]:g} is outside the "
+                         f"accepted range {lim.low:g} to {lim.high:g} {lim.unit}" + (" (or 0)" if zero_ok else "")
+                         + " (mykl.checks.LIMITS)", field=key, value=values[j])
 
 
 def check_count(name: str, value: Any, limit: str | None = None, what: str = "a count", low: int | None = None,

@@ -46,7 +46,7 @@ from typing import Any
 import numpy as np
 
 from .blade import Blade, resolve
-from .checks import check_choice, check_finite, check_modes, rpm_to_rad_s, speed_of
+from .checks import check_angle, check_choice, check_modes, rpm_to_rad_s, speed_of
 from .derivation_torsion import numeric_matrices, numeric_station
 from .errors import InputError
 from .isolation import back_substitute, lowest_roots, null_vectors, repeat_ranks
@@ -119,7 +119,7 @@ def build(blade: Blade, rpm: float, pitch: float = 0.0) -> FLTChain:
     """The flap-lag-torsion chain of ``blade`` at ``rpm`` (``pitch`` in degrees, added to the twist)."""
     require_torsion(blade)
     _check_inertia(blade)
-    pitch = check_finite("pitch", pitch)
+    pitch = check_angle("pitch", pitch, "pitch")
     bend = build_bending(blade, rpm, "coupled", "default", pitch)
     s_T = float(bend.scale[1])  # the torque is scaled as the bending moment, the twist not at all
     scale = np.concatenate([bend.scale, [s_T, 1.0]])
@@ -301,7 +301,7 @@ def solve_flt(blade: Blade | str, rpm: float | None = None, modes: int | None = 
     if method == "eigen":
         from .flt_eigen import solve_flt_eigen
 
-        return solve_flt_eigen(blade, rpm, modes, check_finite("pitch", pitch))
+        return solve_flt_eigen(blade, rpm, modes, check_angle("pitch", pitch, "pitch"))
     chain = build(blade, rpm, pitch)
 
     def evaluate(w2: np.ndarray, count: bool) -> tuple[np.ndarray, np.ndarray | None]:
@@ -357,6 +357,6 @@ def solve_with_torsion(blade: Blade, rpm: float | None, axis: str, modes: int | 
     if axis == "torsion":
         if method == "eigen":
             return solve_torsion_eigen(blade, speed_of(blade, rpm), None if modes is None else check_modes(modes),
-                                       check_finite("pitch", pitch))
+                                       check_angle("pitch", pitch, "pitch"))
         return solve_torsion(blade, rpm, modes, pitch)
     return solve_flt(blade, rpm, modes, pitch, method)

@@ -12,7 +12,7 @@ from typing import Any
 
 import numpy as np
 
-from .checks import LIMITS, as_number, check_finite
+from .checks import as_number, check_finite, check_magnitudes
 from .errors import BladeError, InputError, shown
 
 #: optional per-station section fields (torsion and offsets), None when not given
@@ -37,6 +37,8 @@ def check_sections(arrays: dict[str, np.ndarray], radius: np.ndarray) -> None:
         if arrays["gj"][0] < 0:
             raise BladeError(f"gj: the root station's value {shown(arrays['gj'][0])} is negative "
                              "(it is unused, but must be >= 0)", field="gj", value=float(arrays["gj"][0]))
+        check_magnitudes("gj", arrays["gj"][1:], radius[1:], "gj", zero_ok=False)
+        check_magnitudes("gj", arrays["gj"][:1], radius[:1], "gj", zero_ok=True)
     if "tension_radius" in arrays and np.any(arrays["tension_radius"] < 0):
         j = int(np.argmin(arrays["tension_radius"]))
         raise BladeError(f"tension_radius: station at radius {radius[j]:g} has a negative radius of gyration "
@@ -47,6 +49,27 @@ def check_sections(arrays: dict[str, np.ndarray], radius: np.ndarray) -> None:
             j = int(np.argmin(arrays[key]))
             raise BladeError(f"{key}: station at radius {radius[j]:g} has a negative mass moment of inertia "
                              f"{shown(arrays[key][j])}; inertias must be >= 0", field=key, value=float(arrays[key][j]))
+        if key in arrays:
+            check_magnitudes(key, arrays[key], radius, "inertia", zero_ok=True)
+    for key in ("cg_offset", "tension_radius"):
+        if key in arrays:
+            check_offset(key, arrays[key], radius)
+
+
+def check_offset(key: str, values: Any, radius: np.ndarray, tip_mass: bool = False) -> None:
+    """Chordwise offsets and radii of gyration of the sections (``cg_offset``, ``tension_radius``; a tip mass's
+    offset with ``tip_mass``) at most the blade's length in size, or an InputError naming ``key``: a section is a
+    fraction of the blade's length across, so a larger value is a slip of units or of a digit (and ``m e^2`` of a
+    huge one overflows)."""
+    values = np.atleast_1d(values)
+    length = float(radius[-1] - radius[0])
+    bad = np.abs(values) > length
+    if bad.any():
+        j = int(np.flatnonzero(bad)[0])
+        where = "the tip mass" if tip_mass else f"the station at radius {radius[j]:g}"
+        raise BladeError(f"{key}: {shown(float(values[j]))} at {where} is larger than the blade's length {length:g} "
+                         "(tip radius minus root radius); a section offset or radius of gyration is a fraction of "
+                         "the chord: check its units", field=key, value=float(values[j]))
 
 
 def pitch_link(value: Any) -> float:
@@ -84,10 +107,7 @@ def tip_mass_changes(blade: Any, mass: float, cg_offset: float, flap_inertia: fl
                              field=key, value=value)
         values[key] = v
     e_t = check_finite("cg_offset", cg_offset)
-    if abs(e_t) > LIMITS["radius"].high:
-        raise BladeError(f"cg_offset: the tip mass's offset {shown(cg_offset)} is beyond any blade (at most "
-                         f"{LIMITS['radius'].high:g} length units, mykl.checks.LIMITS['radius'])", field="cg_offset",
-                         value=cg_offset)
+    check_offset("cg_offset", e_t, blade.radius, tip_mass=True)
     m_t = values["mass"]
     m = blade.mass.copy()
     e = blade.section("cg_offset").copy()

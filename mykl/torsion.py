@@ -32,7 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .blade import Blade, resolve
-from .checks import check_finite, check_modes, rpm_to_rad_s, speed_of
+from .checks import check_angle, check_modes, rpm_to_rad_s, speed_of
 from .derivation_torsion import numeric_matrices, numeric_propeller
 from .errors import InputError
 from .isolation import lowest_roots
@@ -102,7 +102,7 @@ class TorsionChain:
 def build(blade: Blade, rpm: float, pitch: float = 0.0) -> TorsionChain:
     """The Holzer chain of ``blade`` at ``rpm`` (pitch in degrees, added to the twist)."""
     require_torsion(blade)
-    pitch = check_finite("pitch", pitch)
+    pitch = check_angle("pitch", pitch, "pitch")
     Omega = rpm_to_rad_s(rpm)
     gj = segment_gj(blade, Omega)
     k_ref = float(np.mean(gj / blade.segment_lengths))

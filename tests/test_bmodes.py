@@ -131,6 +131,9 @@ def _three_rows(sec):
     (None, lambda s: _row(_three_rows(s), 1, 0, "1.5"), "sec_loc", None),
     (None, lambda s: _row(s, 1, 6, "-1.0e8"), "flp_stff", 7),
     (None, lambda s: _row(s, 0, 8, "0.0"), "tor_stff", 6),
+    (None, lambda s: _row(_row(s, 0, 8, "-1.0e5"), 1, 8, "-1.0e5"), "tor_stff", 6),  # not "rigid in torsion"
+    (None, lambda s: _row(_row(s, 0, 10, "1e3"), 1, 10, "1e3"), "cg_offset", None),  # beyond the blade's length
+    (None, lambda s: _row(_row(s, 0, 8, "1e300"), 1, 8, "1e300"), "gj", None),
     (None, lambda s: _row(s, 1, 11, "0.01"), "sc_offst", 7),
     (None, lambda s: _row(s, 0, 12, "0.01"), "tc_offst", 6),
     (None, lambda s: _row(s, 0, 2, "3.0"), "tw_iner", 6),
@@ -164,6 +167,24 @@ def test_fortran_notation_reads_as_the_plain_deck(tmp_path):
     plain = Blade.from_bmodes(UNIFORM, rigid_axial=True)
     path = _deck(tmp_path, fortran, fortran)
     assert "D" in (tmp_path / "uniform_blade_sec_props.dat").read_text()
+    edited = Blade.from_bmodes(path, rigid_axial=True)
+    for key in ("radius", "mass", "ei_flat", "ei_edge", "gj", "flap_inertia", "lag_inertia", "twist"):
+        assert np.array_equal(getattr(edited, key), getattr(plain, key)), key
+
+
+def test_a_byte_order_mark_and_notes_after_a_row_read_as_the_plain_deck(tmp_path):
+    """A UTF-8 byte-order mark (Windows editors) before a value on the first line, and a note after a section
+    row's 13 values (ignored by BModes' list-directed read and by pybmodes), read as the plain deck."""
+    def sec(text):
+        text = text[text.index("2         n_secs"):]  # the n_secs line first, so the mark sits before a value
+        lines = text.splitlines()
+        lines[-1] += "   ! tip section"
+        return "\n".join(lines) + "\n"
+
+    plain = Blade.from_bmodes(UNIFORM, rigid_axial=True)
+    path = _deck(tmp_path, lambda t: t[t.index("1         beam_type"):], sec)
+    for name in (path, tmp_path / "uniform_blade_sec_props.dat"):
+        name.write_bytes(b"\xef\xbb\xbf" + name.read_bytes())
     edited = Blade.from_bmodes(path, rigid_axial=True)
     for key in ("radius", "mass", "ei_flat", "ei_edge", "gj", "flap_inertia", "lag_inertia", "twist"):
         assert np.array_equal(getattr(edited, key), getattr(plain, key)), key
