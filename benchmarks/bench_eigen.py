@@ -10,8 +10,9 @@
    (eigen: every speed in one batched solve, `mykl.eigen_speeds`; transfer: count-confirmed warm starts).
 3. Rotating uniform cantilever (pybmodes' sample deck 03 data, lambda = 12) to 1e-6 on modes 1-4:
    eigen + Richardson on (n, 2n) segments against the transfer method + Richardson, `mykl.fem` and
-   pybmodes (if installed), each at the coarsest mesh of the sizes run that reaches 1e-6 (the sizes
-   step by about 25 % for every contender).
+   pybmodes (if installed), each at the fastest of the sizes run that reach 1e-6 (the sizes step by
+   about 25 % for every contender; the fastest is the coarsest, except for pybmodes, which is slower
+   at 40 and 54 elements than at 66).
 4. Cost against the number of stations (eigen, 50 to 5000) and of speeds (fan, 11 to 101).
 
 Times are the best of a few calls; BLAS threads are pinned to one before NumPy is imported.
@@ -69,8 +70,8 @@ def richardson(method, n):
 
 def cantilever_to_target(quick: bool) -> list[str]:
     rows = []
-    # the same mesh steps for every contender (all converge at fourth order here): each is timed at the
-    # coarsest of them that reaches the target
+    # the same mesh steps for every contender (all converge at fourth order here): each is taken at the
+    # fastest of them that reaches the target
     for method in ("eigen", "transfer"):
         for n in (25, 33, 40, 50, 100):
             t, w = timed(lambda n=n, m=method: richardson(m, n))

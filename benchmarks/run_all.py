@@ -36,7 +36,8 @@ BENCHES = [
      "(all speeds in one stacked eigen solve) with the transfer sweep (count-confirmed warm starts). The "
      "cantilever rows give the time to reach 1e-6 on modes 1-4 of the rotating uniform cantilever "
      "(lambda = 12, the 10-digit Frobenius values of mykl/data/references/SOURCES.md): each contender at the "
-     "coarsest of the meshes run that reaches it, as a multiple of mykl's eigen path + Richardson on (n, 2n). "
+     "fastest of the meshes run that reach it (the coarsest, except for pybmodes, which is slower at 40 and 54 "
+     "elements than at 66), as a multiple of mykl's eigen path + Richardson on (n, 2n). "
      "The last rows show the cost growing linearly with the stations (the banded path above 400 moving "
      "unknowns, certified to 1e-10 by the eigen path itself: search = eigen) and with the speeds of a fan."),
     ("bench_peers.py", [],
