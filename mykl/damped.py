@@ -30,7 +30,10 @@ the modes (its relaxation rate ``K / C`` above `WEAK_DAMPER` times their highest
 swamp their roots in LAPACK's rounding) is left out of that eigenproblem; its relaxation root is
 ``-x^T K x / x^T C x`` and its small effect on the modes is restored by the polishing step on the full
 pencil. Oscillatory modes come in conjugate pairs (the one with ``Im s > 0`` is kept); a damper on a
-massless rotation adds one real root (its relaxation).
+massless rotation adds one real root (its relaxation). The polishing step (`_refine`) takes the stiffness
+``x^T K x`` summed segment by segment from the deformations (`_stiffness_form`), as the eigen path of
+`mykl.solve` does: a soft root spring beside stiff segments keeps its frequency to rounding, and a mode
+that LAPACK's rounding split into a real pair comes back as a mode (`_reclassified`).
 
 With a loss factor the roots are no longer conjugate pairs: each mode's ``s`` with ``Im s > 0``
 is kept; its mirror ``-conj``-like partner with ``Im s < 0`` and ``Re s > 0`` is the well-known
@@ -192,14 +195,29 @@ def damped_modes(blade: Blade | str, rpm: float | None = None, axis: str = "edge
     oscillatory = (s.imag > 1e-9 * np.abs(s)) & ~zero
     real = (np.abs(s.imag) <= 1e-9 * np.abs(s)) & ~zero
     largest = float(np.abs(s).max(initial=0.0))
-    order = np.argsort(np.abs(s[oscillatory]))
-    roots, x_osc = _refine(*pencil, s[oscillatory][order], x[:, oscillatory][:, order], largest)
-    relaxation = _refine(*pencil, s[real].real.astype(complex), x[:, real], largest)[0].real  # slow ones too
+    form = _stiffness_form(system, K, kept)
+    roots, x_osc = _refine(*pencil, s[oscillatory], x[:, oscillatory], largest, form)
+    slow, x_slow = _refine(*pencil, s[real].real.astype(complex), x[:, real], largest, form)  # slow ones too
+    roots, x_osc, relaxation = _reclassified(roots, x_osc, slow, x_slow)
     shapes = x_osc / system.dof_scale[kept][:, None]
     deflection = _station_shapes(system, kept, shapes)
     return DampedModes(blade=blade, rpm=rpm, axis=axis, damping=g, roots=readonly(roots),
                        relaxation=readonly(np.sort(relaxation)), deflection=readonly(deflection),
                        rigid=int(rigid.shape[1]))
+
+
+def _reclassified(roots: np.ndarray, x: np.ndarray, slow: np.ndarray, x_slow: np.ndarray
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The polished oscillatory roots (and vectors) by ``|s|``, and the real ones: a real root the polishing
+    turns complex is an oscillatory mode that the first-order eigenproblem's rounding split into a real pair (a
+    soft root beside stiff segments): it joins the modes (as its ``Im s > 0`` root, once)."""
+    turned = np.abs(slow.imag) > 1e-9 * np.abs(slow)
+    for s, v in zip(slow[turned], x_slow[:, turned].T):
+        s, v = (s, v) if s.imag > 0 else (np.conj(s), np.conj(v))
+        if not np.any(np.abs(roots - s) <= 1e-9 * abs(s)):
+            roots, x = np.append(roots, s), np.column_stack([x, v])
+    order = np.argsort(np.abs(roots), kind="stable")
+    return roots[order], x[:, order], slow[~turned].real
 
 
 def _zero_roots(s: np.ndarray, rigid: np.ndarray, c: np.ndarray) -> np.ndarray:
@@ -215,6 +233,41 @@ def _zero_roots(s: np.ndarray, rigid: np.ndarray, c: np.ndarray) -> np.ndarray:
     zero = np.zeros(s.shape, dtype=bool)
     zero[np.argsort(np.abs(s), kind="stable")[:n_zero]] = True
     return zero
+
+
+def _stiffness_form(system, K: np.ndarray, kept: np.ndarray):
+    """``y -> x^T K x`` for (complex) vectors ``y`` (columns) of the unknowns ``kept``, the others in static equilibrium
+    (``x^T K x = y^T K_condensed y``), its real stiffness summed segment by segment from the segments' deformations
+    (`mykl.eigen_energy.total_energy`, the eigen path's Rayleigh quotients) instead of the matrix product.
+
+    A soft root spring or rotation beside stiff segments is a small stiffness among large matrix entries; the
+    product loses it in their rounding (the lag mode of the H-3R on a 100 lbf in/rad spring, resampled to 200
+    segments, came out 2e-4 off), the deformations keep it. A complex ``y = a + i b`` needs the real energies of
+    ``a``, ``b`` and ``a + b``; the loss factor's imaginary stiffness ``i g K_b`` is added by its product.
+    """
+    import scipy.linalg
+
+    from .eigen_energy import total_energy
+
+    free = np.setdiff1d(np.arange(K.shape[0]), kept)
+    K_imag = K.imag
+    static = scipy.linalg.lu_factor(K[np.ix_(free, free)]) if free.size else None  # once for every root
+    K_fk = K[np.ix_(free, kept)]
+
+    def energy(v: np.ndarray) -> np.ndarray:
+        return total_energy(system.elements, system, system.omega2, system.tension_scaled, v)[0]
+
+    def form(y: np.ndarray) -> np.ndarray:  # y (kept, k): one form per column
+        x = np.zeros((K.shape[0], y.shape[1]), dtype=complex)
+        x[kept] = y
+        if static is not None:
+            x[free] = -scipy.linalg.lu_solve(static, K_fk @ y)
+        a, b = x.real, x.imag
+        e_a, e_b = energy(a), energy(b)
+        out = (e_a - e_b) + 1j * (energy(a + b) - e_a - e_b)
+        return out + 1j * np.einsum("ik,ij,jk->k", x, K_imag, x) if K_imag.any() else out
+
+    return form
 
 
 def _condensed(K: np.ndarray, kept: np.ndarray) -> np.ndarray:
@@ -311,7 +364,7 @@ def _fast_relaxation(K: np.ndarray, c: np.ndarray, fast: np.ndarray, free: np.nd
 
 
 def _refine(K: np.ndarray, M: np.ndarray, c: np.ndarray, roots: np.ndarray, x: np.ndarray,
-            largest: float) -> tuple[np.ndarray, np.ndarray]:
+            largest: float, form=None) -> tuple[np.ndarray, np.ndarray]:
     """Each root ``s`` and vector ``x`` of ``P(s) = s^2 M + s diag(c) + K`` polished by one step of
     inverse iteration, ``x <- P(s)^-1 P'(s) x``, and the two-sided Rayleigh functional: the root of
     ``x^T P(s) x = 0`` nearest ``s`` (``P`` is complex symmetric, so ``x^T`` is its left vector and the
@@ -321,6 +374,7 @@ def _refine(K: np.ndarray, M: np.ndarray, c: np.ndarray, roots: np.ndarray, x: n
     the roots below 1 % of the ``largest`` are polished: above, that error is already below 1e-13."""
     C = np.diag(c)
     roots, x = roots.copy(), x.astype(complex)
+    stepped, vectors = [], []
     for k in np.flatnonzero(np.abs(roots) < 1e-2 * largest):
         s = roots[k]
         try:
@@ -331,12 +385,19 @@ def _refine(K: np.ndarray, M: np.ndarray, c: np.ndarray, roots: np.ndarray, x: n
             norm = np.linalg.norm(y)
         if not 0 < norm < math.inf:  # the step leaves floating point (a damper beyond it): keep the root
             continue
-        y /= norm
-        candidates = np.roots([y @ M @ y, y @ C @ y, y @ K @ y])
+        stepped.append(k)
+        vectors.append(y / norm)
+    if not stepped:
+        return roots, x
+    Y = np.column_stack(vectors)
+    mass, damping = (np.einsum("ik,ij,jk->k", Y, A, Y) for A in (M, C))
+    stiffness = np.einsum("ik,ij,jk->k", Y, K, Y) if form is None else form(Y)
+    for j, k in enumerate(stepped):
+        candidates = np.roots([mass[j], damping[j], stiffness[j]])
         if candidates.size == 0:  # a vector without mass or damping (a locked rotation): nothing to polish
             continue
-        roots[k] = candidates[np.argmin(np.abs(candidates - s))]
-        x[:, k] = y
+        roots[k] = candidates[np.argmin(np.abs(candidates - roots[k]))]
+        x[:, k] = Y[:, j]
     return roots, x
 
 

@@ -179,3 +179,25 @@ def test_a_huge_lag_damper_locks_the_lag_hinge():
         d = damped_modes(h3.replace(lag_damper=damper), 203)
         np.testing.assert_allclose(d.frequency[:4], locked, rtol=1e-9)
         assert np.all(np.abs(d.damping_ratio[:4]) < 1e-10)
+
+
+def test_a_soft_root_beside_stiff_segments_keeps_its_frequency():
+    """A small stiffness (a soft lag spring) among large matrix entries (fine stiff segments) is lost in the rounding
+    of the matrix product x^T K x; the polishing sums it segment by segment (the eigen path's Rayleigh quotients).
+    The H-3R on a 100 lbf in/rad lag spring at 200 segments was 2e-4 off mykl.solve; now to 1e-9."""
+    blade = mykl.h3r().resample(200).replace(lag_spring=100.0)
+    w = mykl.solve(blade, 203, "edgewise", modes=3, method="transfer").omega
+    np.testing.assert_allclose(damped_modes(blade, 203).frequency[:3], w, rtol=1e-9)
+
+
+def test_a_stiff_blade_on_a_soft_damped_lag_spring_has_the_single_dof_root():
+    """EI = 1e12 on 10 in with a 500 lbf in/rad lag spring and a damper: the blade lags rigidly, with the root of
+    `mykl.root.rigid_damped_root` (elastic correction of order K l / EI, 1e-8). The first-order eigenproblem's
+    rounding split that mode into two real roots, listed as relaxations, and the mode was missing; the polished
+    roots join the modes again."""
+    blade = mykl.Blade.uniform(10.0, 2.0, 1e12, segments=20, root="hinged", root_radius=1.0, lag_spring=500.0,
+                               lag_damper=30.0)
+    d = damped_modes(blade, 60)
+    expected = root.rigid_damped_root(blade, 60)
+    assert abs(d.roots[0] - expected) < 1e-6 * abs(expected)
+    assert d.relaxation.size == 1 and d.roots.size == blade.n_stations - 1
