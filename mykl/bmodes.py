@@ -428,6 +428,24 @@ def _piecewise(nodes: np.ndarray, per_station: np.ndarray, per_segment: dict[str
     return loc, cols
 
 
+def _check_writable(blade: Any) -> None:
+    """An InputError naming the first field of ``blade`` that a BModes deck cannot hold (the deck read back would
+    be another blade, with other frequencies)."""
+    if np.any(blade.section("tension_radius") != 0):
+        raise InputError("tension_radius: a BModes section file has no tension-torsion (trapeze) column, so the "
+                         "deck would lose the T k_A^2 term of this blade's torsion; write "
+                         "blade.replace(tension_radius=None) to export the rest", field="tension_radius")
+    if blade.root != "hingeless":
+        raise InputError("root: a BModes blade deck has a cantilevered root; only hingeless blades can be written",
+                         field="root", value=blade.root)
+    for key in ("pitch_link_stiffness", "flap_spring", "lag_spring"):
+        value = getattr(blade, key)
+        if value is not None and math.isfinite(value):
+            raise InputError(f"{key}: {shown(value)}: a BModes blade deck's root is clamped (hub_conn 1), so the deck "
+                             f"would lose this root spring; write blade.replace({key}=math.inf) to export the blade "
+                             "clamped at the root", field=key, value=value)
+
+
 def to_bmodes(blade: Any, path: str | Path) -> Path:
     """Write ``blade`` as a BModes deck: ``path`` (.bmi) and ``<stem>_sec_props.dat`` beside it.
 
@@ -437,16 +455,14 @@ def to_bmodes(blade: Any, path: str | Path) -> Path:
     becomes the first segment's). Only hingeless blades (BModes' cantilever) are written; SI units.
     BModes needs an axial stiffness: the deck carries ``AXIAL_FACTOR * max EI / L^2`` (axial modes far
     above the bending ones), so reading it back needs ``rigid_axial=True``. A deck has no column for the
-    trapeze effect: a blade with a nonzero ``tension_radius`` is refused rather than written without it.
+    trapeze effect, and its root is clamped: a blade with a nonzero ``tension_radius``, a finite
+    ``pitch_link_stiffness`` or a finite root spring (``flap_spring``, ``lag_spring``) is refused rather than
+    written without it. Both files are written atomically (an existing file is replaced, as by `mykl.Blade.save`).
     """
-    path = Path(path)
-    if np.any(blade.section("tension_radius") != 0):
-        raise InputError("tension_radius: a BModes section file has no tension-torsion (trapeze) column, so the "
-                         "deck would lose the T k_A^2 term of this blade's torsion; write "
-                         "blade.replace(tension_radius=None) to export the rest", field="tension_radius")
-    if blade.root != "hingeless":
-        raise InputError("root: a BModes blade deck has a cantilevered root; only hingeless blades can be written",
-                         field="root", value=blade.root)
+    from .files import writable, write_atomic
+
+    path = writable(path)
+    _check_writable(blade)
     b = blade.to_units("si")
     L = b.length
     nodes = (b.radius - b.radius[0]) / L
@@ -468,7 +484,7 @@ def to_bmodes(blade: Any, path: str | Path) -> Path:
                         "  ".join(COLUMNS),
                         "(-) (deg) (deg) (kg/m) (kg-m) (kg-m) (Nm^2) (Nm^2) (Nm^2) (N) (m) (m) (m)"])]
     table += ["  ".join(repr(float(cols[c][i])) for c in COLUMNS) for i in range(loc.size)]
-    (path.parent / sec_name).write_text("\n".join(table) + "\n", encoding="utf-8")
+    write_atomic(path.parent / sec_name, "\n".join(table) + "\n")
     rpm = 0.0 if b.nominal_rpm is None else float(b.nominal_rpm)
     main = [
         "==========================   Main Input File   ==========================",
@@ -500,5 +516,4 @@ def to_bmodes(blade: Any, path: str | Path) -> Path:
         " ".join(repr(float(x)) for x in nodes), "",
         "END of Main Input File Data",
     ]
-    path.write_text("\n".join(main) + "\n", encoding="utf-8")
-    return path
+    return write_atomic(path, "\n".join(main) + "\n")
