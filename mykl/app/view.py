@@ -165,8 +165,8 @@ class DesignerView:
         return box
 
     def _build_analysis(self) -> list[W.Widget]:
-        self.axis = self._choice("axis", W.ToggleButtons(options=["flatwise", "edgewise", "coupled", "torsion"],
-                                                         value="flatwise", style={"button_width": "74px"}))
+        self.axis = self._choice("axis", W.Dropdown(options=["flatwise", "edgewise", "coupled", "torsion"],
+                                                    value="flatwise", layout=W.Layout(width="130px")))
         self.pitch = self._text("pitch", "0", width="80px")
         self.rpm = self._text("rpm", "203", width="100px")
         self.rpm_slider = W.FloatSlider(value=203, min=0, max=600, step=1, continuous_update=False,
