@@ -233,6 +233,9 @@ def _refuse_data_row(path: Path, line: int, tokens: list[str]) -> None:
 
 def read_deck(path: str | Path) -> Deck:
     """Parse a BModes main file and its section-property file (no lumping, no physics checks)."""
+    if not isinstance(path, (str, os.PathLike)):
+        raise InputError(f"path: {shown(path)} is not a file path; give the .bmi main input file", field="path",
+                         value=path)
     path = Path(path)
     values, lines, el_loc = _read_main(path)
     sec_path = path.parent / values["sec_props_file"]
@@ -384,9 +387,6 @@ def from_bmodes(path: str | Path, segments: int | None = None, rigid_axial: bool
     """
     from .blade import Blade
 
-    if not isinstance(path, (str, os.PathLike)):
-        raise InputError(f"path: {shown(path)} is not a file path; give the .bmi main input file", field="path",
-                         value=path)
     check_flag("rigid_axial", rigid_axial)
     if segments is not None:
         check_count("segments", segments, what="a number of segments")
@@ -447,7 +447,8 @@ def _check_writable(blade: Any) -> None:
 
 
 def to_bmodes(blade: Any, path: str | Path) -> Path:
-    """Write ``blade`` as a BModes deck: ``path`` (.bmi) and ``<stem>_sec_props.dat`` beside it.
+    """Write ``blade`` (a Blade, a bundled name or a blade file, `mykl.files.resolve`) as a BModes deck: ``path``
+    (.bmi) and ``<stem>_sec_props.dat`` beside it.
 
     The deck reproduces the blade under `from_bmodes` (default segments): its element nodes are the
     stations, its sections are piecewise constant so that the lumping gives back every station
@@ -459,8 +460,9 @@ def to_bmodes(blade: Any, path: str | Path) -> Path:
     ``pitch_link_stiffness`` or a finite root spring (``flap_spring``, ``lag_spring``) is refused rather than
     written without it. Both files are written atomically (an existing file is replaced, as by `mykl.Blade.save`).
     """
-    from .files import writable, write_atomic
+    from .files import resolve, writable, write_atomic
 
+    blade = resolve(blade)
     path = writable(path)
     _check_writable(blade)
     b = blade.to_units("si")
