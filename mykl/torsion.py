@@ -138,7 +138,10 @@ def propagate(chain: TorsionChain, w2: np.ndarray, keep: bool = False) -> Holzer
         if i > 0:
             previous = phi
             phi = phi - chain.flexibility[i - 1] * tau  # field of the segment inboard of station i-1
-            J += (previous * phi < 0).astype(int)  # pivot k phi_inboard / phi_outboard < 0
+            # pivot k phi_inboard / phi_outboard < 0; a zero pivot (phi_inboard exactly 0, as round numbers give) is
+            # counted as negative and the next one, then infinite, as positive: the count just above this w^2,
+            # which is the count at it unless w^2 is a root (LAPACK's Sturm count does the same)
+            J += ((previous * phi < 0) | (phi == 0)).astype(int)
         if i < n_st - 1 or math.isfinite(chain.link):
             tau = tau + point(chain.inertia[i] * w2 - chain.propeller[i])[1] * phi
         size = np.maximum(np.abs(phi), np.abs(tau))

@@ -118,6 +118,28 @@ def test_rigid_blade_on_a_pitch_link_is_a_single_degree_of_freedom():
     assert solve_torsion(b, rpm, modes=1).omega[0] == pytest.approx(expected, rel=1e-8)
 
 
+@pytest.mark.parametrize("method", ["transfer", "eigen"])
+def test_a_chain_of_round_numbers_is_the_lumped_closed_form(method):
+    """Round inputs make a station's twist exactly zero at trial frequencies (here k / I = 8000): the count must
+    still see that pivot. The clamped-free chain of n equal inertias I and springs k has
+    omega_j = 2 sqrt(k / I) sin((2j - 1) pi / (2 (2n + 1))) (every mode, to rounding)."""
+    n, k, inertia = 8, 80.0, 0.01
+    b = Blade(radius=np.linspace(0.0, 10.0, n + 1), mass=np.r_[0.0, np.ones(n)], ei_flat=np.full(n + 1, 1e3),
+              gj=np.full(n + 1, k * 1.25), lag_inertia=np.r_[0.0, np.full(n, inertia)])
+    j = np.arange(1, n + 1)
+    expected = 2 * math.sqrt(k / inertia) * np.sin((2 * j - 1) * math.pi / (2 * (2 * n + 1)))
+    np.testing.assert_allclose(mykl.solve(b, 0, "torsion", modes=n, method=method).omega, expected, rtol=1e-12)
+    # stations without inertia between those with it: against the condensed eigenproblem solved here
+    alternate = b.replace(lag_inertia=np.array([0, 0.1, 0, 0.1, 0, 0.1, 0, 0.1, 0.0]))
+    K = (2 * np.eye(n) - np.eye(n, k=1) - np.eye(n, k=-1)) * k
+    K[-1, -1] = k
+    a, c = np.arange(0, n, 2), np.arange(1, n, 2)  # stations 1, 3, 5, 7 have inertia (free dofs 0 .. n-1)
+    condensed = K[np.ix_(a, a)] - K[np.ix_(a, c)] @ np.linalg.solve(K[np.ix_(c, c)], K[np.ix_(c, a)])
+    reference = np.sqrt(scipy.linalg.eigh(condensed, 0.1 * np.eye(a.size), eigvals_only=True))
+    np.testing.assert_allclose(mykl.solve(alternate, 0, "torsion", modes=4, method=method).omega, reference,
+                               rtol=1e-12)
+
+
 def test_shapes_unit_tip_twist_and_read_only():
     res = solve_torsion(_uniform(40), 0, modes=3)
     assert np.allclose(res.shapes.twist[:, -1], 1.0) and np.allclose(res.shapes.twist[:, 0], 0.0, atol=1e-12)
