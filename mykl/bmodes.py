@@ -269,6 +269,16 @@ def _check_main(deck: Deck) -> None:
     if not math.isclose(v["izz_tip"], v["ixx_tip"] + v["iyy_tip"], rel_tol=1e-9, abs_tol=0.0):
         refuse("izz_tip", f"izz_tip {v['izz_tip']:g} differs from ixx_tip + iyy_tip = "
                f"{v['ixx_tip'] + v['iyy_tip']:g}; mykl's torsional inertia is the sum of the flap and lag inertias")
+    _check_multipliers(deck)
+
+
+def _check_multipliers(deck: Deck) -> None:
+    """A negative multiplier of a mass, inertia or stiffness, refused by name (not as the section value it makes)."""
+    v = deck.values
+    for field in MULTIPLIERS:
+        if v[field] < 0 and not field.endswith("offst_mult"):  # an offset's multiplier may mirror it
+            raise _fail(deck.path, deck.lines[field], field, f"{field} = {v[field]:g} is negative; a multiplier of a "
+                        "mass, inertia or stiffness must be >= 0 (1: the section file's values)", v[field])
 
 
 def _check_sections(deck: Deck, rigid_axial: bool) -> None:

@@ -143,6 +143,7 @@ def _three_rows(sec):
     (None, lambda s: _row(s, 1, 3, "heavy"), "mass_den", 7),
     (None, lambda s: _row(s, 0, 7, "1.0e9x"), "edge_stff", 6),
     (lambda t: t.replace("1.0       flp_stff_mult", "1e300     flp_stff_mult"), None, "ei_flat", None),
+    (lambda t: t.replace("1.0       sec_mass_mult", "-1.0      sec_mass_mult"), None, "sec_mass_mult", 34),
 ])
 def test_bad_decks_name_file_line_and_field(tmp_path, main_edit, sec_edit, field, line):
     path = _deck(tmp_path, main_edit, sec_edit)
