@@ -438,6 +438,17 @@ def _piecewise(nodes: np.ndarray, per_station: np.ndarray, per_segment: dict[str
     return loc, cols
 
 
+def _quoted(name: str) -> str:
+    """``name`` quoted for the ``sec_props_file`` line (as BModes and `read_deck` read it): in single quotes, or in
+    double quotes when it holds a single quote; an InputError naming ``path`` when it holds both."""
+    if "'" not in name:
+        return f"'{name}'"
+    if '"' not in name:
+        return f'"{name}"'
+    raise InputError(f"path: the section file's name {name!r} holds both quote characters, which a BModes deck "
+                     "cannot quote; choose a deck file name without them", field="path", value=name)
+
+
 def _check_writable(blade: Any) -> None:
     """An InputError naming the first field of ``blade`` that a BModes deck cannot hold (the deck read back would
     be another blade, with other frequencies)."""
@@ -491,7 +502,10 @@ def to_bmodes(blade: Any, path: str | Path) -> Path:
     cols.update(sec_loc=loc, tw_iner=cols["str_tw"], axial_stff=np.full(loc.size, axial),
                 sc_offst=np.zeros(loc.size), tc_offst=np.zeros(loc.size))
     sec_name = f"{path.stem}_sec_props.dat"
-    table = ["\n".join([f"{b.name or 'mykl blade'}: section properties written by mykl (SI)",
+    quoted = _quoted(sec_name)
+    # the name after fixed words, on one line: a name such as "100 rot_rpm" must not read as a field
+    title = " ".join((b.name or "mykl blade").splitlines())
+    table = ["\n".join([f"Section properties written by mykl (SI): {title}",
                         f"{loc.size}    n_secs:  number of stations at which properties are specified (-)", "",
                         "  ".join(COLUMNS),
                         "(-) (deg) (deg) (kg/m) (kg-m) (kg-m) (Nm^2) (Nm^2) (Nm^2) (N) (m) (m) (m)"])]
@@ -500,7 +514,7 @@ def to_bmodes(blade: Any, path: str | Path) -> Path:
     rpm = 0.0 if b.nominal_rpm is None else float(b.nominal_rpm)
     main = [
         "==========================   Main Input File   ==========================",
-        f"{b.name or 'mykl blade'}: written by mykl", "",
+        f"Blade written by mykl: {title}", "",
         "--------- General parameters ---------",
         "false     Echo        Echo input file contents to *.echo file if true.",
         "1         beam_type   1: blade, 2: tower (-)",
@@ -519,7 +533,7 @@ def to_bmodes(blade: Any, path: str | Path) -> Path:
                                      "izx_tip", "iyz_tip")], "",
         "--------- Distributed-property identifiers ---------",
         "1         id_mat:     material_type [1: isotropic]",
-        f"'{sec_name}' sec_props_file   name of beam section properties file (-)", "",
+        f"{quoted} sec_props_file   name of beam section properties file (-)", "",
         "Property scaling factors..............................",
         *[f"1.0       {k}" for k in MULTIPLIERS], "",
         "--------- Finite element discretization ---------",

@@ -77,6 +77,22 @@ def test_written_deck_reads_back(tmp_path):
     assert err.value.field == "root"
 
 
+@pytest.mark.parametrize("name, stem", [("100 rot_rpm", "deck"), ("tapered\n0.5 radius\n3 n_secs", "deck"),
+                                        ("tapered", "blade's deck")])
+def test_a_written_deck_reads_back_whatever_the_names(tmp_path, name, stem):
+    """The blade's name (a line of the deck's title) is not read as a field, and a file name with a quote is
+    quoted so that the deck finds its section file: the deck reads back as the blade."""
+    b = _torsion_blade().replace(name=name)
+    back = Blade.from_bmodes(b.to_bmodes(tmp_path / f"{stem}.bmi"), rigid_axial=True)
+    assert back.nominal_rpm == b.nominal_rpm and back.n_stations == b.n_stations
+    np.testing.assert_allclose(back.radius, b.radius, rtol=1e-13)
+    np.testing.assert_allclose(mykl.solve(back, axis="coupled", modes=4).omega,
+                               mykl.solve(b, axis="coupled", modes=4).omega, rtol=1e-12)
+    with pytest.raises(mykl.InputError) as err:
+        b.to_bmodes(tmp_path / "both'\".bmi")
+    assert err.value.field == "path" and not list(tmp_path.glob("both*"))
+
+
 def test_tip_mass_joins_the_tip_station(tmp_path):
     text = UNIFORM.read_text()
     for key, value in (("tip_mass", "50.0"), ("cm_loc", "0.2"), ("ixx_tip", "3.0"), ("iyy_tip", "1.0"),
