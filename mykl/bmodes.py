@@ -43,6 +43,7 @@ tip offset from ``cm_axial``); mykl reads ``cm_loc`` and refuses a nonzero ``cm_
 Both main-file layouts are read: the current one, and BModes v1.03's (its CertTest decks), which labels
 the rotor speed ``romg`` and ``romg_mult`` (`LEGACY_LABELS`) and has no ``cm_axial`` line (an axial
 tip-mass offset of zero).
+The main file's first two lines (banner and title) are text, as BModes reads them (`TITLE_LINES`).
 A UTF-8 byte-order mark and a note after a section row's 13 values (``... 0.0  ! tip``) are ignored, as
 BModes' list-directed read and pybmodes ignore them; a row of more than 13 numbers is refused (a shifted column).
 """
@@ -72,6 +73,9 @@ MAIN_FIELDS = ("beam_type", "rot_rpm", "rpm_mult", "radius", "hub_rad", "precone
 LEGACY_LABELS = {"romg": "rot_rpm", "romg_mult": "rpm_mult"}
 #: fields the v1.03 layout does not have, and the value it implies
 OPTIONAL_FIELDS = {"cm_axial": "0"}
+#: the banner and title lines that open a main file, which BModes reads as text: a field's label there (a title
+#: such as "Rotor radius 10 m") is used only when no later line has it
+TITLE_LINES = 2
 #: section columns scaled by each multiplier
 MULTIPLIERS = {"sec_mass_mult": "mass_den", "flp_iner_mult": "flp_iner", "lag_iner_mult": "edge_iner",
                "flp_stff_mult": "flp_stff", "edge_stff_mult": "edge_stff", "tor_stff_mult": "tor_stff",
@@ -130,18 +134,10 @@ def _read_main(path: Path) -> tuple[dict[str, Any], dict[str, int], np.ndarray]:
     if not path.is_file():
         raise InputError(f"path: no BModes main file at {str(path)!r}", field="path", value=str(path))
     rows = path.read_text(encoding="utf-8-sig", errors="replace").splitlines()
-    values: dict[str, Any] = {}
-    lines: dict[str, int] = {}
-    for n, text in enumerate(rows, start=1):
-        try:
-            tokens = shlex.split(text, posix=True)
-        except ValueError:
-            tokens = text.split()
-        if len(tokens) >= 2:
-            label = tokens[1].rstrip(":").lower()
-            label = LEGACY_LABELS.get(label, label)
-            if label in MAIN_FIELDS and label not in values:
-                values[label], lines[label] = tokens[0], n
+    values, lines = _labelled(rows[TITLE_LINES:], TITLE_LINES)
+    head_values, head_lines = _labelled(rows[:TITLE_LINES], 0)
+    for field in sorted(head_values.keys() - values.keys()):  # a deck without the banner and title lines
+        values[field], lines[field] = head_values[field], head_lines[field]
     for field, implied in OPTIONAL_FIELDS.items():
         if field not in values:
             values[field], lines[field] = implied, 0
@@ -155,6 +151,24 @@ def _read_main(path: Path) -> tuple[dict[str, Any], dict[str, int], np.ndarray]:
             values[field] = _number(path, lines[field], field, values[field])
     el_loc, lines["el_loc"] = _el_loc(rows, lines["nselt"], nselt, path)
     return values, lines, el_loc
+
+
+def _labelled(rows: list[str], before: int) -> tuple[dict[str, Any], dict[str, int]]:
+    """The value (first token) and line number (``before`` + position, from 1) of the first row labelled with each
+    main-file field (its second token, `LEGACY_LABELS` renamed)."""
+    values: dict[str, Any] = {}
+    lines: dict[str, int] = {}
+    for n, text in enumerate(rows, start=before + 1):
+        try:
+            tokens = shlex.split(text, posix=True)
+        except ValueError:
+            tokens = text.split()
+        if len(tokens) >= 2:
+            label = tokens[1].rstrip(":").lower()
+            label = LEGACY_LABELS.get(label, label)
+            if label in MAIN_FIELDS and label not in values:
+                values[label], lines[label] = tokens[0], n
+    return values, lines
 
 
 def _el_loc(rows: list[str], after: int, nselt: int, path: Path) -> tuple[np.ndarray, int]:

@@ -207,6 +207,18 @@ def test_a_byte_order_mark_and_notes_after_a_row_read_as_the_plain_deck(tmp_path
         assert np.array_equal(getattr(edited, key), getattr(plain, key)), key
 
 
+@pytest.mark.parametrize("title", ["61.5 radius of the blade", "Rotor radius 31.6 m", "57.3 rot_rpm"])
+def test_a_title_is_not_read_as_a_field(tmp_path, title):
+    """BModes reads a main file's second line as its title: a title whose second word is a field's label is
+    text, not that field (61.5 radius was read as the tip radius, doubling the blade)."""
+    plain = Blade.from_bmodes(UNIFORM, rigid_axial=True)
+    path = _deck(tmp_path, lambda t: "\n".join([t.splitlines()[0], title, *t.splitlines()[2:]]) + "\n")
+    edited = Blade.from_bmodes(path, rigid_axial=True)
+    assert edited.nominal_rpm == plain.nominal_rpm
+    for key in ("radius", "mass", "ei_flat", "gj"):
+        assert np.array_equal(getattr(edited, key), getattr(plain, key)), key
+
+
 def test_a_refused_deck_prints_nothing(tmp_path, capsys):
     from mykl.cli import main
 
