@@ -85,19 +85,6 @@ class FLTChain:
         return self.available
 
 
-def _check_inertia(blade: Blade) -> None:
-    """The station mass matrix must be positive semi-definite: I_flap + I_lag >= m e^2."""
-    e = blade.section("cg_offset")
-    excess = blade.mass * e**2 - (blade.section("flap_inertia") + blade.section("lag_inertia"))
-    bad = excess > 1e-12 * np.maximum(blade.mass * e**2, 1e-300)
-    if np.any(bad):
-        j = int(np.flatnonzero(bad)[0])
-        raise InputError(f"lag_inertia: at the station at radius {blade.radius[j]:g} the torsional inertia "
-                         f"flap_inertia + lag_inertia is less than m e^2 = {blade.mass[j] * e[j] ** 2:g}; the "
-                         "inertias are about the elastic axis and include the offset mass (parallel axes)",
-                         field="lag_inertia", value=float(blade.section("lag_inertia")[j]))
-
-
 def _sections(blade: Blade, pitch: float) -> tuple[np.ndarray, ...]:
     """The station arguments of `mykl.derivation_torsion.numeric_station` (all but Omega), root first."""
     beta = np.deg2rad(blade.twist + pitch)
@@ -118,7 +105,6 @@ def station_mass(blade: Blade, pitch: float = 0.0) -> np.ndarray:
 def build(blade: Blade, rpm: float, pitch: float = 0.0) -> FLTChain:
     """The flap-lag-torsion chain of ``blade`` at ``rpm`` (``pitch`` in degrees, added to the twist)."""
     require_torsion(blade)
-    _check_inertia(blade)
     pitch = check_angle("pitch", pitch, "pitch")
     bend = build_bending(blade, rpm, "coupled", "default", pitch)
     s_T = float(bend.scale[1])  # the torque is scaled as the bending moment, the twist not at all

@@ -41,7 +41,8 @@ from .shape_results import StationShapesResult
 
 
 def require_torsion(blade: Blade) -> None:
-    """An InputError unless ``blade`` has torsion properties: GJ and some torsional inertia."""
+    """An InputError unless ``blade`` has torsion properties: GJ and some torsional inertia, at every station at
+    least the offset mass's ``m e^2`` (the inertias are about the elastic axis, `check_inertia`)."""
     if not blade.has_torsion:
         raise InputError("gj: this blade has no torsion properties; give gj (and flap_inertia, lag_inertia) "
                          "per station for a torsion analysis", field="gj")
@@ -50,6 +51,24 @@ def require_torsion(blade: Blade) -> None:
         raise InputError("lag_inertia: no station outboard of the root has torsional inertia "
                          "(flap_inertia + lag_inertia), so the blade has no torsion modes; give the inertias",
                          field="lag_inertia")
+    check_inertia(blade)
+
+
+def check_inertia(blade: Blade) -> None:
+    """An InputError naming ``lag_inertia`` unless ``I_flap + I_lag >= m e^2`` at every station: the inertias are
+    about the elastic axis, so they hold the offset mass's ``m e^2`` (parallel axes); fewer make the station mass
+    matrix of the flap-lag-torsion analysis indefinite, and are inertias about the centre of mass mistaken for
+    them in the uncoupled torsion."""
+    e = blade.section("cg_offset")
+    excess = blade.mass * e**2 - (blade.section("flap_inertia") + blade.section("lag_inertia"))
+    bad = excess > 1e-12 * np.maximum(blade.mass * e**2, 1e-300)
+    if np.any(bad):
+        j = int(np.flatnonzero(bad)[0])
+        raise InputError(f"lag_inertia: at the station at radius {blade.radius[j]:g} the torsional inertia "
+                         f"flap_inertia + lag_inertia is less than m e^2 = {blade.mass[j] * e[j] ** 2:g}; the "
+                         "inertias are about the elastic axis and include the offset mass (parallel axes): add "
+                         "m e^2 to lag_inertia if it is about the centre of mass",
+                         field="lag_inertia", value=float(blade.section("lag_inertia")[j]))
 
 
 def trapeze_per_omega2(blade: Blade) -> np.ndarray:
