@@ -76,6 +76,8 @@ OPTIONAL_FIELDS = {"cm_axial": "0"}
 #: the banner and title lines that open a main file, which BModes reads as text: a field's label there (a title
 #: such as "Rotor radius 10 m") is used only when no later line has it
 TITLE_LINES = 2
+#: the deck's tip-mass fields of `mykl.Blade.with_tip_mass`'s arguments
+TIP_FIELDS = {"mass": "tip_mass", "cg_offset": "cm_loc", "flap_inertia": "iyy_tip", "lag_inertia": "ixx_tip"}
 #: section columns scaled by each multiplier
 MULTIPLIERS = {"sec_mass_mult": "mass_den", "flp_iner_mult": "flp_iner", "lag_iner_mult": "edge_iner",
                "flp_stff_mult": "flp_stff", "edge_stff_mult": "edge_stff", "tor_stff_mult": "tor_stff",
@@ -431,8 +433,12 @@ def from_bmodes(path: str | Path, segments: int | None = None, rigid_axial: bool
         raise InputError(f"{exc.field}: {deck.path.name} and {deck.section_path.name}, lumped onto stations: "
                          f"{str(exc).partition(': ')[2]}", field=exc.field, value=exc.value) from None
     if v["tip_mass"] > 0:
-        blade = blade.with_tip_mass(v["tip_mass"], cg_offset=v["cm_loc"], flap_inertia=v["iyy_tip"],
-                                    lag_inertia=v["ixx_tip"])
+        try:
+            blade = blade.with_tip_mass(v["tip_mass"], cg_offset=v["cm_loc"], flap_inertia=v["iyy_tip"],
+                                        lag_inertia=v["ixx_tip"])
+        except InputError as exc:  # named as the deck names it, on its line
+            field = TIP_FIELDS.get(exc.field, "tip_mass")
+            raise _fail(deck.path, deck.lines[field], field, str(exc).partition(": ")[2], v[field]) from None
     return blade
 
 

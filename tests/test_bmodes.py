@@ -160,6 +160,9 @@ def _three_rows(sec):
     (None, lambda s: _row(s, 0, 7, "1.0e9x"), "edge_stff", 6),
     (lambda t: t.replace("1.0       flp_stff_mult", "1e300     flp_stff_mult"), None, "ei_flat", None),
     (lambda t: t.replace("1.0       sec_mass_mult", "-1.0      sec_mass_mult"), None, "sec_mass_mult", 34),
+    (lambda t: t.replace("0.        tip_mass", "5.0       tip_mass").replace("0.        cm_loc", "40.0      cm_loc"),
+     None, "cm_loc", 20),  # a tip mass 40 m ahead of the elastic axis of a 31.6 m blade
+    (lambda t: t.replace("0.        tip_mass", "1e13      tip_mass"), None, "tip_mass", 19),
 ])
 def test_bad_decks_name_file_line_and_field(tmp_path, main_edit, sec_edit, field, line):
     path = _deck(tmp_path, main_edit, sec_edit)
