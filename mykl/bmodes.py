@@ -44,8 +44,9 @@ Both main-file layouts are read: the current one, and BModes v1.03's (its CertTe
 the rotor speed ``romg`` and ``romg_mult`` (`LEGACY_LABELS`) and has no ``cm_axial`` line (an axial
 tip-mass offset of zero).
 The main file's first two lines (banner and title) are text, as BModes reads them (`TITLE_LINES`).
-A UTF-8 byte-order mark and a note after a section row's 13 values (``... 0.0  ! tip``) are ignored, as
-BModes' list-directed read and pybmodes ignore them; a row of more than 13 numbers is refused (a shifted column).
+A section file named with backslashes (a Windows path) is found, as pybmodes finds it. A UTF-8 byte-order mark
+and a note after a section row's 13 values (``... 0.0  ! tip``) are ignored, as BModes' list-directed read and
+pybmodes ignore them; a row of more than 13 numbers is refused (a shifted column).
 """
 
 from __future__ import annotations
@@ -155,6 +156,14 @@ def _read_main(path: Path) -> tuple[dict[str, Any], dict[str, int], np.ndarray]:
     return values, lines, el_loc
 
 
+def _tokens(text: str) -> list[str]:
+    """The whitespace-separated tokens of a main-file line, a quoted one (a file name with spaces) as one token; a
+    backslash is a character (of a Windows path), not an escape."""
+    lexer = shlex.shlex(text, posix=True)
+    lexer.whitespace_split, lexer.escape, lexer.commenters = True, "", ""
+    return list(lexer)
+
+
 def _labelled(rows: list[str], before: int) -> tuple[dict[str, Any], dict[str, int]]:
     """The value (first token) and line number (``before`` + position, from 1) of the first row labelled with each
     main-file field (its second token, `LEGACY_LABELS` renamed)."""
@@ -162,7 +171,7 @@ def _labelled(rows: list[str], before: int) -> tuple[dict[str, Any], dict[str, i
     lines: dict[str, int] = {}
     for n, text in enumerate(rows, start=before + 1):
         try:
-            tokens = shlex.split(text, posix=True)
+            tokens = _tokens(text)
         except ValueError:
             tokens = text.split()
         if len(tokens) >= 2:
@@ -254,7 +263,7 @@ def read_deck(path: str | Path) -> Deck:
                          value=path)
     path = Path(path)
     values, lines, el_loc = _read_main(path)
-    sec_path = path.parent / values["sec_props_file"]
+    sec_path = path.parent / values["sec_props_file"].replace("\\", "/")  # a Windows path's separators, as pybmodes
     sections, sec_lines = _read_sections(sec_path, path, lines["sec_props_file"])
     for mult, column in MULTIPLIERS.items():
         sections[column] = sections[column] * values[mult]

@@ -222,6 +222,21 @@ def test_a_title_is_not_read_as_a_field(tmp_path, title):
         assert np.array_equal(getattr(edited, key), getattr(plain, key)), key
 
 
+@pytest.mark.parametrize("quote", ["'", ""])
+def test_a_windows_section_file_path_reads_as_the_plain_deck(tmp_path, quote):
+    """A deck written on Windows names its section file with backslashes (``'sub\\blade.dat'``, quoted or not):
+    read as a path, as pybmodes reads it, not as escapes."""
+    plain = Blade.from_bmodes(UNIFORM, rigid_axial=True)
+    (tmp_path / "sub").mkdir()
+    (tmp_path / "sub" / "blade.dat").write_text((DATA / "uniform_blade_sec_props.dat").read_text())
+    text = UNIFORM.read_text().replace("'uniform_blade_sec_props.dat'", f"{quote}sub\\blade.dat{quote}")
+    assert "sub\\blade.dat" in text
+    (tmp_path / "deck.bmi").write_text(text)
+    edited = Blade.from_bmodes(tmp_path / "deck.bmi", rigid_axial=True)
+    for key in ("radius", "mass", "ei_flat", "gj"):
+        assert np.array_equal(getattr(edited, key), getattr(plain, key)), key
+
+
 def test_a_refused_deck_prints_nothing(tmp_path, capsys):
     from mykl.cli import main
 
