@@ -100,16 +100,18 @@ class Blade:
     hinge_offset : optional check: for a hinged blade, the hinge radius; it must coincide with
         the innermost station.
     gj : torsional stiffness G*J of the segment inboard of each station (stiffness), > 0 on every
-        segment; ``None`` (default): no torsion properties (the blade is rigid in torsion).
+        segment (within ``LIMITS["gj"]``); ``None`` (default): no torsion properties (rigid in torsion).
     flap_inertia, lag_inertia : station mass moments of inertia about the chordwise axis and about
-        the normal axis through the elastic axis (mass x length^2), >= 0; default ``None`` (zero).
+        the normal axis through the elastic axis (mass x length^2), 0 or within ``LIMITS["inertia"]``;
+        default ``None`` (zero). The torsion analyses need ``flap_inertia + lag_inertia >= m e^2``.
         Also the slopes' rotary inertia in the bending analyses (`mykl.rotary`).
     cg_offset : chordwise elastic-axis-to-centre-of-mass distance of each station (length),
-        positive toward the leading edge; default ``None`` (zero).
-    tension_radius : k_A of the segment inboard of each station (length), >= 0: the radius of gyration
-        about the elastic axis of the section's modulus-weighted area, ``k_A^2 = int E r^2 dA / int E dA``
-        (Houbolt and Brooks, NACA Report 1346, 1958). The torsion analyses use ``GJ + T k_A^2`` (the
-        trapeze effect of the centrifugal tension ``T``); default ``None`` (zero: no trapeze effect).
+        positive toward the leading edge, at most the blade's length in size; default ``None`` (zero).
+    tension_radius : k_A of the segment inboard of each station (length), >= 0 and at most the blade's
+        length: the radius of gyration about the elastic axis of the section's modulus-weighted area,
+        ``k_A^2 = int E r^2 dA / int E dA`` (Houbolt and Brooks, NACA Report 1346, 1958). The torsion
+        analyses use ``GJ + T k_A^2`` (the trapeze effect of the centrifugal tension ``T``); default ``None``
+        (zero: no trapeze effect).
     pitch_link_stiffness : root torsional spring of the pitch link (force x length per radian),
         > 0; default ``inf`` (clamped in pitch). A design variable of the torsion analyses when finite:
         ``ModalResult.sensitivity("pitch_link_stiffness")`` and `mykl.PitchLink` in `mykl.place`.
@@ -374,8 +376,8 @@ class Blade:
         return from_bmodes(path, segments, rigid_axial)
 
     def to_bmodes(self, path: str | Path) -> Path:
-        """Write this blade as a BModes deck (.bmi and section file); see `mykl.bmodes.to_bmodes`."""
-        from .bmodes import to_bmodes
+        """Write this blade as a BModes deck (.bmi and section file); see `mykl.bmodes_write.to_bmodes`."""
+        from .bmodes_write import to_bmodes
 
         return to_bmodes(self, path)
 
