@@ -67,7 +67,8 @@ def blades(draw) -> Blade:
         kwargs["hinge_offset"] = float(radius[0])
     if draw(st.booleans()):
         kwargs["gj"] = [0.0] + draw(st.lists(_floats(1e-6, 1e12), min_size=n - 1, max_size=n - 1))
-        kwargs["cg_offset"] = draw(st.lists(_floats(-1.0, 1.0), min_size=n, max_size=n))
+        length = float(radius[-1] - radius[0])  # an offset is at most the blade's length (sections.check_offset)
+        kwargs["cg_offset"] = [f * length for f in draw(st.lists(_floats(-1.0, 1.0), min_size=n, max_size=n))]
     return Blade(radius=radius, mass=mass, ei_flat=ei, root=root, units=draw(st.sampled_from(["ips", "si"])),
                  name=draw(TEXT), source=draw(TEXT), **kwargs)
 
