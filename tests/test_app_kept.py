@@ -13,6 +13,8 @@ import mykl
 from mykl.app import BladeDesigner
 from mykl.blade import dumps
 
+pytestmark = pytest.mark.slow  # each test builds and drives a Blade Designer (about 3 s)
+
 
 def _extras(n: int) -> dict[str, dict]:
     return {
