@@ -39,6 +39,7 @@ import numpy as np
 
 from .blade import Blade, resolve
 from .checks import (
+    BENDING_AXES,
     as_complex_array,
     check_angle,
     check_choice,
@@ -120,7 +121,7 @@ class Airloads:
         if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or not 0 <= n <= top:
             raise InputError(f"n: {shown(n)} is not a computed harmonic; give an integer 0..{top}", field="n",
                              value=n)
-        if check_choice("axis", axis, ("flatwise", "edgewise", "coupled")) == "coupled":
+        if check_choice("axis", axis, BENDING_AXES) == "coupled":
             return readonly(np.stack([self.flatwise[n], self.edgewise[n]], axis=1))
         return (self.flatwise if axis == "flatwise" else self.edgewise)[n]
 

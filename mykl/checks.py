@@ -456,6 +456,9 @@ def speed_of(blade: Any, rpm: Any = None) -> float:
 PITCH_ONLY_COUPLED = ("pitch: collective pitch only affects the coupled and torsion analyses (the principal axes, "
                       "the propeller moment); use axis='coupled' or 'torsion', or pitch=0")
 
+#: the bending analyses: out of plane, in plane, and the two coupled by the twist and the pitch
+BENDING_AXES = ("flatwise", "edgewise", "coupled")
+
 #: the analyses a collective pitch changes: the coupled (principal axes at twist + pitch) and the torsion
 #: (the propeller moment depends on the section angle)
 PITCH_AXES = ("coupled", "torsion")

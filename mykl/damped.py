@@ -54,7 +54,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .blade import Blade, resolve
-from .checks import check_choice, check_loss_factor, rad_s_to_cpm, rpm_to_rad_s, speed_of
+from .checks import BENDING_AXES, check_choice, check_loss_factor, rad_s_to_cpm, rpm_to_rad_s, speed_of
 from .eigen_solve import mass_coordinates, rigid_modes
 from .flt import refuse_flap_lag_only
 from .response import readonly
@@ -62,7 +62,7 @@ from .root import root_damper
 from .tables import Table
 from .units import label
 
-AXES = ("flatwise", "edgewise", "coupled")
+AXES = BENDING_AXES
 
 
 @dataclass(frozen=True, eq=False)

@@ -44,7 +44,16 @@ from typing import Any
 import numpy as np
 
 from .blade import Blade, resolve
-from .checks import as_array, as_complex_array, as_number, check_choice, check_loss_factor, rpm_to_rad_s, speed_of
+from .checks import (
+    BENDING_AXES,
+    as_array,
+    as_complex_array,
+    as_number,
+    check_choice,
+    check_loss_factor,
+    rpm_to_rad_s,
+    speed_of,
+)
 from .errors import InputError, shown
 from .flt import refuse_flap_lag_only
 from .response_chain import Setup, complex_fields, setup, states
@@ -52,7 +61,7 @@ from .units import label
 
 __all__ = ["AXES", "Response", "Sweep", "complex_fields", "readonly", "respond", "sweep"]
 
-AXES = ("flatwise", "edgewise", "coupled")
+AXES = BENDING_AXES
 #: the state rows of shear, moment, slope and deflection (flatwise, or the one direction; edgewise +4 coupled)
 _ROWS = {"shear": 0, "moment": 1, "slope": 2, "deflection": 3}
 

@@ -45,7 +45,7 @@ from typing import Any
 
 import numpy as np
 
-from .checks import check_choice, check_finite, check_nonnegative, check_rpm, rpm_to_rad_s
+from .checks import BENDING_AXES, check_choice, check_finite, check_nonnegative, check_rpm, rpm_to_rad_s
 from .errors import InputError, shown
 
 #: the spring field of each uncoupled axis
@@ -121,7 +121,7 @@ def root_damper(blade: Any, axis: str) -> float:
 
 def root_station(blade: Any, axis: str) -> int:
     """Index (root first) of the station where ``axis`` is hinged: the lag hinge edgewise, else 0."""
-    check_choice("axis", axis, ("flatwise", "edgewise", "coupled"))
+    check_choice("axis", axis, BENDING_AXES)
     e = getattr(blade, "lag_hinge_offset", None)
     if axis == "flatwise" or e is None:
         return 0

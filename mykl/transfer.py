@@ -30,14 +30,14 @@ from functools import cached_property
 import numpy as np
 
 from .blade import Blade
-from .checks import check_choice, check_pitch, check_rpm, rpm_to_rad_s
+from .checks import BENDING_AXES, check_choice, check_pitch, check_rpm, rpm_to_rad_s
 from .derivation import numeric_field, numeric_rotation
 from .errors import InputError
 from .options import DEFAULT_OPTIONS
 from .root import outboard_part, root_condition, root_spring
 from .rotary import has_rotary_inertia, rotary_blocks
 
-AXES = ("flatwise", "edgewise", "coupled")
+AXES = BENDING_AXES
 CONVENTIONS = ("default", "thesis")
 
 # state layouts: uncoupled [S, M, theta, Z]; coupled [S_F, M_F, th_F, Z, S_E, M_E, th_E, X]

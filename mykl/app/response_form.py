@@ -30,6 +30,7 @@ import numpy as np
 
 from .. import airloads
 from ..blade import Blade
+from ..checks import BENDING_AXES
 from ..errors import InputError
 from ..units import label
 from .forms import number
@@ -40,7 +41,7 @@ __all__ = ["RESPONSE_DEFAULTS", "MAX_HARMONIC", "ResponseReading", "read_respons
 
 MAX_HARMONIC = 10
 LOAD_SHAPES = ("uniform", "linear")
-RESPONSE_AXES = ("flatwise", "edgewise", "coupled")
+RESPONSE_AXES = BENDING_AXES
 RESPONSE_DEFAULTS = {"load_shape": "uniform", "load_amplitude": "1", "harmonic": "1",
                      "response_axis": "flatwise", "loss_factor": "0"}
 

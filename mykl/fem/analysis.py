@@ -8,7 +8,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from ..blade import Blade, resolve
-from ..checks import as_array, check_choice, check_count, check_modes, check_pitch, speed_of
+from ..checks import BENDING_AXES, as_array, check_choice, check_count, check_modes, check_pitch, speed_of
 from ..errors import InputError
 from ..flt import refuse_flap_lag_only
 from ..options import DEFAULT_MODES, SolverOptions, options_of
@@ -18,7 +18,7 @@ from .model import FEModel
 from .recovery import mode_shapes
 
 MASS_MODELS = ("lumped", "distributed")
-AXES = ("flatwise", "edgewise", "coupled")
+AXES = BENDING_AXES
 
 
 def _check_elements(n) -> int:

@@ -8,8 +8,9 @@ from __future__ import annotations
 import numpy as np
 
 from ..blade import Blade
+from ..checks import BENDING_AXES
 
-AXES = ("flatwise", "edgewise", "coupled")
+AXES = BENDING_AXES
 
 # 4-point Gauss-Legendre on [0, 1]: exact to degree 7 (mass: degree 6; T N'N': degree 6)
 GAUSS_X, GAUSS_W = np.polynomial.legendre.leggauss(4)
