@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from .checks import LIMITS, check_magnitudes, check_range, did_you_mean
+from .checks import LIMITS, check_magnitudes, check_range, check_segment_magnitudes, did_you_mean
 from .errors import InputError, shown
 from .sections import SECTION_FIELDS
 
@@ -126,8 +126,7 @@ def _check_physics(arrays: dict[str, np.ndarray]) -> None:
         if arrays[key][0] < 0:
             raise InputError(f"{key}: the root station's value {arrays[key][0]:g} is negative "
                              "(it is unused, but must be >= 0)", field=key, value=arrays[key][0])
-        check_magnitudes(key, arrays[key][1:], radius[1:], "ei", zero_ok=False)
-        check_magnitudes(key, arrays[key][:1], radius[:1], "ei", zero_ok=True)
+        check_segment_magnitudes(key, arrays[key], radius, "ei")
     check_magnitudes("twist", arrays["twist"], radius, "twist", zero_ok=True)
 
 

@@ -292,6 +292,13 @@ def check_magnitudes(key: str, values: np.ndarray, radius: np.ndarray, limit: st
                          + " (mykl.checks.LIMITS)", field=key, value=values[j])
 
 
+def check_segment_magnitudes(key: str, values: np.ndarray, radius: np.ndarray, limit: str) -> None:
+    """`check_magnitudes` of a per-segment array (thesis layout: index j is the segment inboard of station j):
+    every segment's value within ``LIMITS[limit]``, the root station's unused value there too or 0."""
+    check_magnitudes(key, values[1:], radius[1:], limit, zero_ok=False)
+    check_magnitudes(key, values[:1], radius[:1], limit, zero_ok=True)
+
+
 def check_count(name: str, value: Any, limit: str | None = None, what: str = "a count", low: int | None = None,
                 why: str = "") -> int:
     """An integer (not a boolean, not a float) within ``LIMITS[limit or name]``, or an InputError naming ``name``.

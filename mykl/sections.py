@@ -12,7 +12,7 @@ from typing import Any
 
 import numpy as np
 
-from .checks import as_number, check_finite, check_magnitudes
+from .checks import as_number, check_finite, check_magnitudes, check_segment_magnitudes
 from .errors import BladeError, InputError, shown
 
 #: optional per-station section fields (torsion and offsets), None when not given
@@ -37,8 +37,7 @@ def check_sections(arrays: dict[str, np.ndarray], radius: np.ndarray) -> None:
         if arrays["gj"][0] < 0:
             raise BladeError(f"gj: the root station's value {shown(arrays['gj'][0])} is negative "
                              "(it is unused, but must be >= 0)", field="gj", value=float(arrays["gj"][0]))
-        check_magnitudes("gj", arrays["gj"][1:], radius[1:], "gj", zero_ok=False)
-        check_magnitudes("gj", arrays["gj"][:1], radius[:1], "gj", zero_ok=True)
+        check_segment_magnitudes("gj", arrays["gj"], radius, "gj")
     if "tension_radius" in arrays and np.any(arrays["tension_radius"] < 0):
         j = int(np.argmin(arrays["tension_radius"]))
         raise BladeError(f"tension_radius: station at radius {radius[j]:g} has a negative radius of gyration "

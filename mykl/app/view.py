@@ -47,9 +47,9 @@ def _css_name(key: str) -> str:
     return key.replace("_", "-")
 
 
-
 #: what the mode-shape plot shows of a bending result (a flap-lag-torsion result names its own)
 _BENDING = ("deflection", "slope", "moment", "shear")
+
 
 class DesignerView:
     """The widgets of the Blade Designer and how results and messages are shown."""
