@@ -9,12 +9,12 @@ import numpy as np
 
 from .checks import check_choice
 from .plotting import axes_of, axes_pair
+from .results import SHAPE_QUANTITIES
 from .units import label, quantity_label
 
 if TYPE_CHECKING:  # pragma: no cover
     from .response import Response, Sweep
 
-_QUANTITIES = ("deflection", "slope", "moment", "shear")
 #: the two columns of a coupled response's quantities (rotor axes)
 _COUPLED_NAMES = {"deflection": ("flatwise Z", "edgewise X"), "slope": ("flatwise theta_F", "edgewise theta_E"),
                   "moment": ("flatwise M_F", "edgewise M_E"), "shear": ("flatwise S_F", "edgewise S_E")}
@@ -22,7 +22,7 @@ _COUPLED_NAMES = {"deflection": ("flatwise Z", "edgewise X"), "slope": ("flatwis
 
 def plot_response(response: Response, quantity: str = "deflection", axes=None):
     """Amplitude (top) and phase (bottom, degrees) of ``quantity`` along the span; returns the two axes."""
-    check_choice("quantity", quantity, _QUANTITIES)
+    check_choice("quantity", quantity, SHAPE_QUANTITIES)
     top, bottom = axes = axes_pair(axes, "amplitude, phase", (7, 5))
     value = getattr(response, quantity)
     r = response.radius

@@ -20,8 +20,8 @@ from .units import column_slug, label, quantity_label
 if TYPE_CHECKING:  # pragma: no cover
     from .blade import Blade
 
-#: the station quantities of a bending mode shape (`ModeShapes`)
-_SHAPES = ("deflection", "slope", "moment", "shear")
+#: the station quantities of a bending mode shape (`ModeShapes`), and of a forced response along the span
+SHAPE_QUANTITIES = ("deflection", "slope", "moment", "shear")
 
 
 def _freeze(obj: Any, name: str) -> None:
@@ -178,9 +178,9 @@ class ModalResult:
             "shapes": {"radius": sh.radius.tolist(), "radius_unit": label(self.blade.units, "length"),
                        "normalisation": "unit tip deflection" + (" (the larger of its flatwise and edgewise "
                                                                   "components)" if sh.coupled else ""),
-                       "units": {q: quantity_label(self.blade.units, q, "length") for q in _SHAPES},
+                       "units": {q: quantity_label(self.blade.units, q, "length") for q in SHAPE_QUANTITIES},
                        "components": ["flatwise", "edgewise"] if sh.coupled else [self.axis],
-                       **{q: getattr(sh, q).tolist() for q in _SHAPES}},
+                       **{q: getattr(sh, q).tolist() for q in SHAPE_QUANTITIES}},
         }
 
     def to_json(self, path: str | Path | None = None) -> str:
@@ -200,7 +200,7 @@ class ModalResult:
         w = csv.writer(out, lineterminator="\n")
         u = self.blade.units
         comps = ["_flat", "_edge"] if self.shapes.coupled else [""]
-        qs = _SHAPES
+        qs = SHAPE_QUANTITIES
         w.writerow(["mode", "cpm", f"radius_{column_slug(label(u, 'length'))}"]
                    + [f"{q}{c}_{column_slug(quantity_label(u, q, 'length'))}" for q in qs for c in comps])
         sh = self.shapes

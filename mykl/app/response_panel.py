@@ -21,6 +21,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..response import Response, respond
+from ..results import SHAPE_QUANTITIES
 from ..units import label
 from ..widgets.base import png
 from .response_form import RESPONSE_DEFAULTS, amplitude_unit, read_response, response_problem
@@ -57,7 +58,7 @@ class ResponsePanel:
         amp_row.children[0].children = (*amp_row.children[0].children[:2], self._amplitude_unit)
         self.response_values = W.HTML(value="")
         self.response_values.add_class("mykl-response-values")
-        self.response_quantity = W.Dropdown(options=["deflection", "slope", "moment", "shear"],
+        self.response_quantity = W.Dropdown(options=SHAPE_QUANTITIES,
                                             value="deflection", layout=W.Layout(width="130px"))
         self.response_quantity.add_class("mykl-response-quantity")
         self.response_plot = W.Image(format="png", layout=W.Layout(width="620px"))

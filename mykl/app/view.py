@@ -16,7 +16,7 @@ import ipywidgets as W
 import numpy as np
 
 from ..options import DEFAULT_MODES
-from ..results import ModalResult
+from ..results import SHAPE_QUANTITIES, ModalResult
 from ..units import LABELS
 from ..widgets.base import png
 from .forms import PRESETS, material_options, modulus_of
@@ -45,10 +45,6 @@ _EXTRA_MESSAGES = ("material", "file", "general", "units", "root", "axis", "form
 
 def _css_name(key: str) -> str:
     return key.replace("_", "-")
-
-
-#: what the mode-shape plot shows of a bending result (a flap-lag-torsion result names its own)
-_BENDING = ("deflection", "slope", "moment", "shear")
 
 
 class DesignerView:
@@ -215,7 +211,7 @@ class DesignerView:
         self.results_box.add_class("mykl-results")
         self.mode_toggles = W.HBox([])
         self.mode_toggles.add_class("mykl-mode-select")
-        self.quantity = W.Dropdown(options=_BENDING, value="deflection", layout=W.Layout(width="130px"))
+        self.quantity = W.Dropdown(options=SHAPE_QUANTITIES, value="deflection", layout=W.Layout(width="130px"))
         self.quantity.add_class("mykl-quantity")
         self.mode_plot = W.Image(format="png", layout=W.Layout(width="620px"))
         self.mode_plot.add_class("mykl-mode-plot")
@@ -345,7 +341,7 @@ class DesignerView:
             return
         from matplotlib.figure import Figure
 
-        quantities = list(getattr(res, "QUANTITIES", _BENDING))  # flap-lag-torsion shapes: flap, lag, twist
+        quantities = list(getattr(res, "QUANTITIES", SHAPE_QUANTITIES))  # flap-lag-torsion shapes: flap, lag, twist
         if list(self.quantity.options) != quantities:
             with self._suspended():
                 keep = self.quantity.value if self.quantity.value in quantities else quantities[0]
